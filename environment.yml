@@ -1,0 +1,21 @@
+# conda alternative to `pip install -e ".[test,workflow]"`: the same packages
+name: dam-scour-sph
+channels: [conda-forge, bioconda]
+dependencies:
+  - python>=3.11
+  - numba>=0.59
+  - numpy>=1.26
+  - pandas>=2.0
+  - xarray>=2024.1
+  - netcdf4>=1.6
+  - matplotlib>=3.8
+  - pyyaml>=6.0
+  - tqdm>=4.66
+  - meshio>=5.3
+  - pytest>=8
+  - hypothesis>=6.100
+  - ruff>=0.5
+  - snakemake>=8.10
+  - pip
+  - pip:
+      - -e .

@@ -1,0 +1,20 @@
+"""Tait equation of state (S2), one per phase with a common sound speed c0."""
+
+import numpy as np
+from numba import njit
+
+
+def tait_b(c0: float, rho0: float, gamma: float) -> float:
+    """B_k = c0^2 rho0_k / gamma."""
+    return c0 * c0 * rho0 / gamma
+
+
+@njit(cache=True)
+def pressure(rho, rho0, b, gamma):
+    """p = B [(rho/rho0)^gamma - 1]."""
+    return b * ((rho / rho0) ** gamma - 1.0)
+
+
+def density(p, rho0: float, b: float, gamma: float):
+    """Inverse of `pressure`: rho = rho0 (1 + p/B)^(1/gamma)."""
+    return rho0 * np.power(1.0 + np.asarray(p, dtype=float) / b, 1.0 / gamma)

@@ -1,0 +1,13 @@
+"""Errors the command line turns into exit codes."""
+
+
+class InputError(ValueError):
+    """Bad user input. The message names the offending parameter; exit code 2."""
+
+    def __init__(self, parameter: str, problem: str):
+        self.parameter = parameter
+        super().__init__(f"{parameter}: {problem}")
+
+
+class StabilityError(RuntimeError):
+    """The run left the model's validity (PHYSICS.md section 7 guards); exit code 3."""

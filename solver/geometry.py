@@ -1,0 +1,183 @@
+"""Geometry builder: a validated scene -> particles on one Cartesian lattice.
+
+All particles sit on the lattice of spacing dp with centres at ((i + 1/2) dp, (j + 1/2) dp),
+so tank walls, solid blocks and fluid blocks fit together without gaps or overlaps.
+A lattice site belongs to a block when its centre lies inside the block; faces that are
+not on the lattice are therefore rounded to the nearest lattice line (reported as
+warnings). Solids (tank walls and solid blocks) keep only the sites within
+`n_layers` of open space, so a thick floor costs no more than a thin one.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import InputError
+from .kernel import smoothing_length
+
+WATER = 0
+PHASES = {"water": WATER}
+_TOL = 1e-9
+
+
+@dataclass
+class Geometry:
+    x: np.ndarray
+    z: np.ndarray
+    phase: np.ndarray  # int32, fluid phase index (walls: water, whose EOS they use)
+    is_fluid: np.ndarray  # bool
+    pressure: np.ndarray  # initial hydrostatic pressure, Pa
+    n_layers: int
+    solids: dict  # name -> (x0, x1, z0, z1) of the solids present
+    warnings: list = field(default_factory=list)
+
+
+def boundary_layers(values) -> int:
+    """Layers of boundary particles: enough to fill the kernel support (>= 2h/dp)."""
+    dp = values["resolution"]["dp"]
+    given = values["physics"]["boundary_layers"]
+    need = math.ceil(2.0 * smoothing_length(dp, values["physics"]["coefh"]) / dp - 1e-9)
+    return need if given is None else given
+
+
+def _check_block(section, name, block, length, height, dp, warnings, may_vanish):
+    """Inside the tank, at least two particles across, faces on the lattice."""
+    x0, x1 = block["x"]
+    z0, z1 = block["z"]
+    if may_vanish and (x1 - x0 <= _TOL or z1 - z0 <= _TOL):
+        return False  # an optional block of zero size is simply absent
+    for axis, (lo, hi), top in (("x", (x0, x1), length), ("z", (z0, z1), height)):
+        where = f"{section}.{name}.{axis}"
+        if lo < -_TOL or hi > top + _TOL:
+            raise InputError(where, f"[{lo:g}, {hi:g}] lies outside the tank [0, {top:g}]")
+        if hi - lo < 2.0 * dp - _TOL:
+            raise InputError(where, f"extent {hi - lo:g} m is less than two particles "
+                                    f"(2 dp = {2 * dp:g} m): dp too coarse")
+        for v in (lo, hi):
+            off = abs(v / dp - round(v / dp))
+            if off > 1e-6:
+                warnings.append(f"{where}: face {v:g} is not on the dp lattice; "
+                                f"rounded to {round(v / dp) * dp:g}")
+    return True
+
+
+def _dilate(mask, n, periodic_x):
+    """Sites within Chebyshev distance n of a True site."""
+    out = mask.copy()
+    nx, nz = mask.shape
+    for di in range(-n, n + 1):
+        for dj in range(-n, n + 1):
+            shifted = np.zeros_like(mask)
+            if periodic_x:
+                rolled = np.roll(mask, di, axis=0)
+            else:
+                rolled = np.zeros_like(mask)
+                src = slice(max(0, -di), nx - max(0, di))
+                dst = slice(max(0, di), nx - max(0, -di))
+                rolled[dst] = mask[src]
+            zs = slice(max(0, -dj), nz - max(0, dj))
+            zd = slice(max(0, dj), nz - max(0, -dj))
+            shifted[:, zd] = rolled[:, zs]
+            out |= shifted
+    return out
+
+
+def _hydrostatic_pressure(fluid, solid, rho0_site, g_abs, dp, n_layers):
+    """Pressure of every site from the column of fluid above it.
+
+    Walking down a lattice column, a fluid site adds its own weight rho0 g dp; a solid
+    site continues with the weight of water (walls use the water EOS). Wall columns
+    with no fluid above take the pressure of the nearest fluid column at the same level.
+    """
+    nx, nz = fluid.shape
+    p = np.zeros((nx, nz))
+    has_fluid = fluid.any(axis=1)
+    for i in range(nx):
+        if not has_fluid[i]:
+            continue
+        running = 0.0
+        wet = False
+        for j in range(nz - 1, -1, -1):
+            if fluid[i, j]:
+                wet = True
+                w = rho0_site[i, j] * g_abs * dp
+                p[i, j] = running + 0.5 * w
+                running += w
+            elif wet and solid[i, j]:
+                w = rho0_site[i, j] * g_abs * dp
+                p[i, j] = running + 0.5 * w
+                running += w
+    for i in np.nonzero(~has_fluid)[0]:
+        for k in range(1, n_layers + 1):
+            near = [c for c in (i - k, i + k) if 0 <= c < nx and has_fluid[c]]
+            if near:
+                src = near[0]
+                rows = solid[i]
+                p[i, rows] = p[src, rows]
+                break
+    return p
+
+
+def build(values) -> Geometry:
+    """Particles of a validated scene (raises InputError for impossible geometry)."""
+    tank = values["tank"]
+    length, height, periodic = tank["length"], tank["height"], tank["periodic_x"]
+    dp = values["resolution"]["dp"]
+    warnings = []
+    nl = boundary_layers(values)
+    if periodic and abs(length / dp - round(length / dp)) > 1e-6:
+        raise InputError("tank.length", "must be a multiple of dp when tank.periodic_x is true")
+    if periodic and length < 3 * 2.0 * smoothing_length(dp, values["physics"]["coefh"]) * 1.01:
+        raise InputError("tank.length", "a periodic tank must be at least three kernel "
+                                        "supports (6h) long")
+    if min(length, height) < 4 * dp:
+        raise InputError("resolution.dp", f"{dp:g} m is too coarse for a "
+                                          f"{length:g} x {height:g} m tank")
+
+    fluids = {n: b for n, b in values["fluid"].items()
+              if _check_block("fluid", n, b, length, height, dp, warnings, False)}
+    solids = {n: b for n, b in values["solids"].items()
+              if _check_block("solids", n, b, length, height, dp, warnings, b["optional"])}
+
+    pad = 0 if periodic else nl
+    i = np.arange(-pad, int(round(length / dp)) + pad + 1)
+    j = np.arange(-nl, int(math.ceil(height / dp - 1e-9)))
+    xc = (i + 0.5) * dp
+    zc = (j + 0.5) * dp
+    X, Z = np.meshgrid(xc, zc, indexing="ij")
+    if periodic:
+        keep_x = X < length
+        inside = (Z > 0.0) & keep_x
+    else:
+        keep_x = np.ones_like(X, bool)
+        inside = (X > 0.0) & (X < length) & (Z > 0.0)
+    in_solid_block = np.zeros_like(X, bool)
+    for b in solids.values():
+        in_solid_block |= _inside(X, Z, b)
+    solid = keep_x & (~inside | in_solid_block)
+    open_space = inside & ~in_solid_block
+    solid &= _dilate(open_space, nl, periodic)
+
+    fluid = np.zeros_like(X, bool)
+    phase_site = np.zeros(X.shape, np.int32)
+    rho0_site = np.full(X.shape, values["water"]["density"])
+    for name, b in fluids.items():
+        sites = _inside(X, Z, b) & open_space
+        if not sites.any():
+            raise InputError(f"fluid.{name}", "no particle left after removing solids")
+        fluid |= sites
+        phase_site[sites] = PHASES[b["phase"]]
+    p = _hydrostatic_pressure(fluid, solid, rho0_site, abs(values["physics"]["gravity"]), dp, nl)
+
+    take = fluid | solid
+    present = {n: (*b["x"], *b["z"]) for n, b in solids.items()}
+    return Geometry(x=X[take].copy(), z=Z[take].copy(), phase=phase_site[take].copy(),
+                    is_fluid=fluid[take].copy(), pressure=p[take].copy(), n_layers=nl,
+                    solids=present, warnings=warnings)
+
+
+def _inside(X, Z, block):
+    x0, x1 = block["x"]
+    z0, z1 = block["z"]
+    return (X >= x0) & (X < x1) & (Z >= z0) & (Z < z1)

@@ -1,0 +1,94 @@
+"""Symplectic time integration (DualSPHysics' predictor-corrector), variable time step.
+
+Predictor (half step):  u' = u + dt/2 a(n),  r' = r + dt/2 u,  rho' = rho + dt/2 drho(n)
+Corrector:  u(n+1) = u + dt a',  r(n+1) = r + dt (u + u(n+1))/2,
+            rho(n+1) = rho (2 - eps)/(2 + eps), eps = -drho'/rho' dt.
+Boundary particles keep position and zero velocity; their density evolves by (S3)
+and is clamped at rho0 (no suction on walls).
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .eos import pressure
+
+
+@njit(parallel=True, cache=True)
+def predictor(x, z, vx, vz, rho, press, is_fluid, phase, drho, ax, az,
+              x_n, z_n, vx_n, vz_n, rho_n, rho0_phase, b_phase, gamma, dt,
+              periodic, x_lo, period):
+    half = 0.5 * dt
+    for a in prange(x.shape[0]):
+        x_n[a] = x[a]
+        z_n[a] = z[a]
+        vx_n[a] = vx[a]
+        vz_n[a] = vz[a]
+        rho_n[a] = rho[a]
+        k = phase[a]
+        r = rho[a] + half * drho[a]
+        if is_fluid[a]:
+            x[a] = x[a] + half * vx[a]
+            z[a] = z[a] + half * vz[a]
+            if periodic:
+                x[a] = x_lo + (x[a] - x_lo) % period
+            vx[a] = vx[a] + half * ax[a]
+            vz[a] = vz[a] + half * az[a]
+        else:
+            r = max(r, rho0_phase[k])
+        rho[a] = r
+        press[a] = pressure(r, rho0_phase[k], b_phase[k], gamma)
+
+
+@njit(parallel=True, cache=True)
+def corrector(x, z, vx, vz, rho, press, is_fluid, phase, drho, ax, az,
+              x_n, z_n, vx_n, vz_n, rho_n, rho0_phase, b_phase, gamma, dt,
+              periodic, x_lo, period):
+    for a in prange(x.shape[0]):
+        k = phase[a]
+        eps = -drho[a] / rho[a] * dt
+        r = rho_n[a] * (2.0 - eps) / (2.0 + eps)
+        if is_fluid[a]:
+            ux = vx_n[a] + dt * ax[a]
+            uz = vz_n[a] + dt * az[a]
+            x[a] = x_n[a] + 0.5 * dt * (ux + vx_n[a])
+            z[a] = z_n[a] + 0.5 * dt * (uz + vz_n[a])
+            if periodic:
+                x[a] = x_lo + (x[a] - x_lo) % period
+            vx[a] = ux
+            vz[a] = uz
+        else:
+            r = max(r, rho0_phase[k])
+        rho[a] = r
+        press[a] = pressure(r, rho0_phase[k], b_phase[k], gamma)
+
+
+@njit(cache=True)
+def time_step_limits(ax, az, visc_signal, mu, nu_t, rho, is_fluid, h, c0):
+    """(dt_f, dt_cv, dt_nu) of PHYSICS.md section 7, before the CFL factor."""
+    amax = 0.0
+    smax = 0.0
+    numax = 0.0
+    for a in range(ax.shape[0]):
+        if not is_fluid[a]:
+            continue
+        amax = max(amax, ax[a] * ax[a] + az[a] * az[a])
+        smax = max(smax, visc_signal[a])
+        numax = max(numax, mu[a] / rho[a] + nu_t[a])
+    dt_f = math.sqrt(h / math.sqrt(amax)) if amax > 0.0 else np.inf
+    dt_cv = h / (c0 + smax)
+    dt_nu = 0.125 * h * h / numax if numax > 0.0 else np.inf
+    return dt_f, dt_cv, dt_nu
+
+
+@njit(cache=True)
+def check_state(x, z, rho, phase, rho0_phase, lo, hi):
+    """Index of the first particle that breaks a guard and why (0 = all fine)."""
+    for a in range(x.shape[0]):
+        if not (math.isfinite(x[a]) and math.isfinite(z[a])):
+            return a, 1
+        ratio = rho[a] / rho0_phase[phase[a]]
+        if not (lo <= ratio <= hi):  # also catches NaN
+            return a, 2
+    return -1, 0

@@ -1,0 +1,55 @@
+"""Particle state as a structure of arrays, reordered by cell every step."""
+
+import numpy as np
+
+from .eos import density
+
+# arrays that carry state from step to step (permuted on every reorder)
+PERSISTENT_FLOAT = ("x", "z", "vx", "vz", "rho", "press", "mass", "mu",
+                    "tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz")
+PERSISTENT_OTHER = ("phase", "is_fluid", "pid")
+# per-evaluation results and the start-of-step copies of the Symplectic scheme
+WORK = ("ghost_vx_out", "ghost_vz_out", "drho", "ax", "az", "gxx", "gxz", "gzx", "gzz",
+        "visc_signal",
+        "x_n", "z_n", "vx_n", "vz_n", "rho_n")
+
+
+class Particles:
+    """SoA container; attribute access (p.x, p.rho, ...) returns the live arrays."""
+
+    def __init__(self, geometry, model):
+        n = len(geometry.x)
+        self.n = n
+        self.x = geometry.x.astype(np.float64)
+        self.z = geometry.z.astype(np.float64)
+        self.vx = np.zeros(n)
+        self.vz = np.zeros(n)
+        self.phase = geometry.phase.astype(np.int32)
+        self.is_fluid = geometry.is_fluid.astype(np.bool_)
+        self.pid = np.arange(n, dtype=np.int64)
+        rho0 = model.rho0[self.phase]
+        b = model.b[self.phase]
+        self.rho = density(geometry.pressure, rho0, b, model.gamma)
+        self.rho = np.where(self.is_fluid, self.rho, np.maximum(self.rho, rho0))
+        self.press = b * ((self.rho / rho0) ** model.gamma - 1.0)
+        self.mass = rho0 * model.dp * model.dp
+        self.mu = model.mu[self.phase].astype(np.float64)
+        for name in ("tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz"):
+            setattr(self, name, np.zeros(n))
+        for name in WORK:
+            setattr(self, name, np.zeros(n))
+
+    def reorder(self, order):
+        for name in PERSISTENT_FLOAT + PERSISTENT_OTHER:
+            setattr(self, name, getattr(self, name)[order])
+
+    def swap_ghost(self):
+        """The ghost velocities gathered in this evaluation serve the next one."""
+        self.ghost_vx, self.ghost_vx_out = self.ghost_vx_out, self.ghost_vx
+        self.ghost_vz, self.ghost_vz_out = self.ghost_vz_out, self.ghost_vz
+
+    def by_pid(self, name):
+        """An array in the original particle order (for reproducible output)."""
+        out = np.empty_like(getattr(self, name))
+        out[self.pid] = getattr(self, name)
+        return out

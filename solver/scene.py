@@ -1,0 +1,359 @@
+"""Scenes are data: a YAML file describes tank, fluid blocks, solid blocks and physics.
+
+Any number in a scene may be an arithmetic expression of other scene numbers by their
+dotted names, e.g. ``tank.length: 4 * column.width``; free named numbers live under
+``parameters:`` and are addressed without that prefix (``column.width``). Overrides
+(``--set key=value``) replace the raw value before expressions are evaluated, so
+derived geometry follows. Every key is checked against SCHEMA: unknown keys and
+out-of-range values raise InputError naming the dotted parameter.
+"""
+
+import ast
+import copy
+import hashlib
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from .errors import InputError
+
+SCENE_DIR = Path(__file__).resolve().parent.parent / "params" / "scenes"
+
+
+@dataclass(frozen=True)
+class Param:
+    """One scene entry: kind, default (None = required), accepted range."""
+
+    kind: str  # "float", "int", "bool", "str", "interval", "choice"
+    default: object = None
+    lo: float | None = None  # exclusive lower bound unless lo_closed
+    hi: float | None = None  # inclusive upper bound
+    lo_closed: bool = False
+    choices: tuple = ()
+    optional: bool = False  # may stay None
+
+
+def _pos(default=None, hi=None):
+    return Param("float", default, lo=0.0, hi=hi)
+
+
+def _nonneg(default=None, hi=None):
+    return Param("float", default, lo=0.0, hi=hi, lo_closed=True)
+
+
+PHYSICS = {
+    "gravity": Param("float", -9.81, lo=-100.0, hi=0.0, lo_closed=True),
+    "body_force_x": Param("float", 0.0),
+    "coefsound": _pos(20.0, hi=200.0),
+    "sound_speed": Param("float", None, lo=0.0, optional=True),
+    "reference_depth": Param("float", None, lo=0.0, optional=True),
+    "coefh": Param("float", 1.0, lo=0.75, hi=2.0, lo_closed=True),
+    "cfl": _pos(0.2, hi=0.4),
+    "gamma": Param("float", 7.0, lo=1.0, hi=10.0, lo_closed=True),
+    "density_diffusion": Param("choice", "fourtakas", choices=("fourtakas", "molteni", "none")),
+    "delta": _nonneg(0.1, hi=1.0),
+    "eta2_factor": _pos(0.01, hi=0.1),
+    "viscous_eta2_factor": _nonneg(0.0, hi=0.1),
+    "viscosity": Param("choice", "laminar", choices=("laminar", "artificial")),
+    "alpha": _nonneg(0.01, hi=1.0),
+    "wall_viscosity": _nonneg(1.0, hi=10.0),
+    "sps": Param("bool", True),
+    "sps_cs": _nonneg(0.12, hi=1.0),
+    "sps_ci": _nonneg(0.0066, hi=1.0),
+    "boundary_layers": Param("int", None, lo=1.0, hi=10.0, lo_closed=True, optional=True),
+    "mach_warning": _pos(0.1, hi=1.0),
+    "density_limits": Param("interval", [0.5, 2.0]),
+    "min_dt_ratio": _pos(1e-4, hi=1.0),
+}
+
+SCHEMA = {
+    "tank": {
+        "length": _pos(),
+        "height": _pos(),
+        "periodic_x": Param("bool", False),
+    },
+    "resolution": {"dp": _pos()},
+    "time": {"t_end": _pos(), "output_interval": _pos(0.05)},
+    "physics": PHYSICS,
+    "water": {"density": _pos(1000.0), "viscosity": _nonneg(1.0e-3)},
+    "probe": {"x": Param("float"), "z": Param("float")},
+}
+BLOCKS = {
+    "fluid": {"phase": Param("choice", "water", choices=("water",)),
+              "x": Param("interval"), "z": Param("interval")},
+    "solids": {"x": Param("interval"), "z": Param("interval"),
+               "optional": Param("bool", False)},
+}
+OPTIONAL_SECTIONS = {"probe"}
+TOP_LEVEL = {"name", "description", "parameters"} | set(SCHEMA) | set(BLOCKS)
+
+_FUNCTIONS = {"sqrt": math.sqrt, "tan": math.tan, "sin": math.sin, "cos": math.cos,
+              "radians": math.radians, "min": min, "max": max, "abs": abs}
+_OPS = {ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b,
+        ast.Mult: lambda a, b: a * b, ast.Div: lambda a, b: a / b,
+        ast.Pow: lambda a, b: a**b}
+
+
+def _flatten(tree, prefix=""):
+    """Nested mapping -> {dotted.name: leaf}."""
+    out = {}
+    for key, value in tree.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(_flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
+
+
+def _dotted(node):
+    if isinstance(node, ast.Name):
+        return node.id
+    if isinstance(node, ast.Attribute):
+        return f"{_dotted(node.value)}.{node.attr}"
+    return None
+
+
+class _Evaluator:
+    """Evaluates expression strings against the scene's own dotted numbers."""
+
+    def __init__(self, raw_flat):
+        self.raw = raw_flat
+        self.cache = {}
+        self.active = set()
+
+    def lookup(self, name, where):
+        if name in self.cache:
+            return self.cache[name]
+        if name not in self.raw:
+            raise InputError(where, f"expression refers to unknown parameter '{name}'")
+        if name in self.active:
+            raise InputError(where, f"circular reference through '{name}'")
+        self.active.add(name)
+        value = self.value(self.raw[name], name)
+        self.active.discard(name)
+        self.cache[name] = value
+        return value
+
+    def value(self, raw, where):
+        if isinstance(raw, list):
+            return [self.value(v, where) for v in raw]
+        if isinstance(raw, str):
+            try:
+                tree = ast.parse(raw, mode="eval")
+            except SyntaxError:
+                return raw  # a plain string (a name or a choice), not an expression
+            if isinstance(tree.body, ast.Name) and tree.body.id not in self.raw:
+                return raw
+            return self._eval(tree.body, where, raw)
+        return raw
+
+    def _eval(self, node, where, text):
+        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
+            return node.value
+        if isinstance(node, ast.BinOp) and type(node.op) in _OPS:
+            return _OPS[type(node.op)](self._eval(node.left, where, text),
+                                       self._eval(node.right, where, text))
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
+            v = self._eval(node.operand, where, text)
+            return -v if isinstance(node.op, ast.USub) else v
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) \
+                and node.func.id in _FUNCTIONS and not node.keywords:
+            args = [self._eval(a, where, text) for a in node.args]
+            return _FUNCTIONS[node.func.id](*args)
+        name = _dotted(node)
+        if name is not None:
+            v = self.lookup(name, where)
+            if not isinstance(v, (int, float)) or isinstance(v, bool):
+                raise InputError(where, f"'{name}' in '{text}' is not a number")
+            return v
+        raise InputError(where, f"cannot evaluate expression '{text}'")
+
+
+def _check(param: Param, value, where):
+    """Type and range check of one resolved value; returns the normalised value."""
+    if value is None:
+        if param.optional:
+            return None
+        raise InputError(where, "is required")
+    if param.kind == "bool":
+        if not isinstance(value, bool):
+            raise InputError(where, f"must be true or false, got {value!r}")
+        return value
+    if param.kind == "str":
+        return str(value)
+    if param.kind == "choice":
+        if value not in param.choices:
+            raise InputError(where, f"must be one of {', '.join(param.choices)}, got {value!r}")
+        return value
+    if param.kind == "interval":
+        if not (isinstance(value, list) and len(value) == 2
+                and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
+            raise InputError(where, f"must be a pair [start, end] of numbers, got {value!r}")
+        lo, hi = float(value[0]), float(value[1])
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            raise InputError(where, "must be finite")
+        if hi < lo:
+            raise InputError(where, f"end must not be below start, got [{lo:g}, {hi:g}]")
+        return [lo, hi]
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        raise InputError(where, f"must be a number, got {value!r}")
+    if param.kind == "int":
+        if int(value) != value:
+            raise InputError(where, f"must be an integer, got {value!r}")
+        value = int(value)
+    else:
+        value = float(value)
+    if not math.isfinite(value):
+        raise InputError(where, "must be finite")
+    if param.lo is not None:
+        bad = value < param.lo if param.lo_closed else value <= param.lo
+        if bad:
+            rel = ">=" if param.lo_closed else ">"
+            raise InputError(where, f"must be {rel} {param.lo:g}, got {value:g}")
+    if param.hi is not None and value > param.hi:
+        raise InputError(where, f"must be <= {param.hi:g}, got {value:g}")
+    return value
+
+
+def _apply_override(raw, key, text):
+    """Set raw[...] at a dotted key; names under parameters need no prefix."""
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        value = text
+    params = raw.get("parameters") or {}
+    for tree, path in ((params, key.split(".")), (raw, key.split("."))):
+        node = tree
+        for part in path[:-1]:
+            node = node.get(part) if isinstance(node, dict) else None
+            if node is None:
+                break
+        if isinstance(node, dict) and path[-1] in node and not isinstance(node[path[-1]], dict):
+            node[path[-1]] = value
+            return
+    # a schema key the file leaves at its default may still be set
+    section, _, leaf = key.partition(".")
+    if section in SCHEMA and leaf in SCHEMA[section]:
+        raw.setdefault(section, {})[leaf] = value
+        return
+    raise InputError(key, "unknown parameter (not in the scene)")
+
+
+class Scene:
+    """A validated scene: nested `values`, `flat` dotted view, and `source` text."""
+
+    def __init__(self, raw: dict, name: str):
+        self.name = name
+        self.values = self._resolve(raw)
+        self.flat = self._flat_public(self.values)
+
+    @staticmethod
+    def _resolve(raw):
+        if not isinstance(raw, dict):
+            raise InputError("scene", "must be a YAML mapping")
+        for key in raw:
+            if key not in TOP_LEVEL:
+                raise InputError(key, "unknown key")
+        params = raw.get("parameters") or {}
+        for key in params:
+            if key in TOP_LEVEL:
+                raise InputError(f"parameters.{key}", "clashes with a scene section name")
+        raw_flat = _flatten(params)
+        raw_flat.update(_flatten({k: v for k, v in raw.items() if k in SCHEMA or k in BLOCKS}))
+        ev = _Evaluator(raw_flat)
+        out = {"name": raw.get("name", ""), "description": raw.get("description", ""),
+               "parameters": {}}
+        for name in _flatten(params):
+            v = ev.lookup(name, name)
+            if not isinstance(v, (int, float)) or isinstance(v, bool):
+                raise InputError(name, f"must be a number, got {v!r}")
+            out["parameters"][name] = float(v)
+        for section, spec in SCHEMA.items():
+            given = raw.get(section)
+            if given is None and section in OPTIONAL_SECTIONS:
+                continue
+            given = given or {}
+            if not isinstance(given, dict):
+                raise InputError(section, "must be a mapping")
+            for key in given:
+                if key not in spec:
+                    raise InputError(f"{section}.{key}", "unknown key")
+            out[section] = {}
+            for key, param in spec.items():
+                where = f"{section}.{key}"
+                value = ev.lookup(where, where) if key in given else copy.deepcopy(param.default)
+                out[section][key] = _check(param, value, where)
+        for section, spec in BLOCKS.items():
+            blocks = raw.get(section) or {}
+            if not isinstance(blocks, dict):
+                raise InputError(section, "must be a mapping of named blocks")
+            out[section] = {}
+            for bname, block in blocks.items():
+                if not isinstance(block, dict):
+                    raise InputError(f"{section}.{bname}", "must be a mapping")
+                for key in block:
+                    if key not in spec:
+                        raise InputError(f"{section}.{bname}.{key}", "unknown key")
+                out[section][bname] = {}
+                for key, param in spec.items():
+                    where = f"{section}.{bname}.{key}"
+                    value = ev.lookup(where, where) if key in block else param.default
+                    out[section][bname][key] = _check(param, value, where)
+        if not out["fluid"]:
+            raise InputError("fluid", "a scene needs at least one fluid block")
+        return out
+
+    @staticmethod
+    def _flat_public(values):
+        flat = dict(values["parameters"])
+        for key, value in values.items():
+            if key in ("name", "description", "parameters"):
+                continue
+            for k, v in _flatten({key: value}).items():
+                if v is not None:
+                    flat[k] = v
+        return flat
+
+    def get(self, dotted):
+        return self.flat[dotted]
+
+    @property
+    def sha256(self) -> str:
+        text = json.dumps(self.flat, sort_keys=True, default=str)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def resolve_path(scene: str) -> Path:
+    """A scene file path, or a bare name looked up under params/scenes/."""
+    p = Path(scene)
+    if p.suffix in (".yaml", ".yml") and p.exists():
+        return p
+    candidate = SCENE_DIR / f"{p.stem if p.suffix else scene}.yaml"
+    if candidate.exists():
+        return candidate
+    raise InputError("SCENE", f"no such scene file: {scene}")
+
+
+def load_scene(scene: str, overrides=(), dp=None, t_end=None) -> Scene:
+    """Read, override and validate a scene (raises InputError on any problem)."""
+    path = resolve_path(scene)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise InputError("SCENE", f"{path} is not valid YAML ({exc.__class__.__name__})") from None
+    if not isinstance(raw, dict):
+        raise InputError("SCENE", f"{path} must hold a YAML mapping")
+    for item in overrides:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise InputError("--set", f"expected key=value, got '{item}'")
+        _apply_override(raw, key.strip(), text.strip())
+    if dp is not None:
+        raw.setdefault("resolution", {})["dp"] = dp
+    if t_end is not None:
+        raw.setdefault("time", {})["t_end"] = t_end
+    return Scene(raw, raw.get("name") or path.stem)

@@ -1,0 +1,143 @@
+"""One simulation: particles + model + the time loop."""
+
+import math
+import time as wallclock
+import warnings
+
+import numpy as np
+from tqdm import tqdm
+
+from .cells import counting_sort, make_grid
+from .errors import StabilityError
+from .forces import interact, sps_stress
+from .geometry import WATER, build
+from .integrator import check_state, corrector, predictor, time_step_limits
+from .model import build_model
+from .particles import Particles
+
+CRITERIA = ("force", "acoustic", "viscous")
+
+
+class Simulation:
+    def __init__(self, scene):
+        self.scene = scene
+        self.values = scene.values
+        self.model = build_model(self.values)
+        self.geometry = build(self.values)
+        self.p = Particles(self.geometry, self.model)
+        tank = self.values["tank"]
+        self.periodic = tank["periodic_x"]
+        self.period = tank["length"] if self.periodic else 0.0
+        self.t = 0.0
+        self.steps = 0
+        self.force_evaluations = 0
+        self.dt_initial = None
+        self.dt_min = math.inf
+        self.dt_max = 0.0
+        self.criterion_counts = dict.fromkeys(CRITERIA, 0)
+        self.max_mach = 0.0
+        self.mach_warned = False
+        self.wall_time_s = 0.0
+
+    # -- one step -------------------------------------------------------------
+    def sort(self):
+        """Rebuild the cell list and reorder the particles by cell (every step)."""
+        p = self.p
+        self.grid = make_grid(p.x, p.z, 2.0 * self.model.h, self.periodic, 0.0, self.period)
+        order, self.cell_start = counting_sort(p.x, p.z, self.grid)
+        p.reorder(order)
+
+    def evaluate(self):
+        p, m = self.p, self.model
+        interact(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.mass, p.phase, p.is_fluid, p.mu,
+                 p.tau_xx, p.tau_xz, p.tau_zz, m.rho0, p.ghost_vx, p.ghost_vz,
+                 self.cell_start, self.grid, m.forces,
+                 p.drho, p.ax, p.az, p.gxx, p.gxz, p.gzx, p.gzz, p.visc_signal,
+                 p.ghost_vx_out, p.ghost_vz_out)
+        p.swap_ghost()
+        if m.sps:
+            sps_stress(p.gxx, p.gxz, p.gzx, p.gzz, p.rho, p.is_fluid, p.phase, WATER,
+                       m.sps_cs_delta2, m.sps_ci_delta2, p.tau_xx, p.tau_xz, p.tau_zz, p.nu_t)
+        self.force_evaluations += 1
+
+    def stable_dt(self):
+        p, m = self.p, self.model
+        limits = time_step_limits(p.ax, p.az, p.visc_signal, p.mu, p.nu_t, p.rho,
+                                  p.is_fluid, m.h, m.c0)
+        k = int(np.argmin(limits))
+        return m.cfl * limits[k], CRITERIA[k]
+
+    def step(self, dt_cap=math.inf):
+        """Advance one Symplectic step; the step may be shortened to dt_cap."""
+        p, m = self.p, self.model
+        self.sort()
+        self.evaluate()
+        dt, criterion = self.stable_dt()
+        if self.dt_initial is None:
+            self.dt_initial = dt
+        if not dt >= m.min_dt_ratio * self.dt_initial:
+            raise StabilityError(
+                f"t = {self.t:.5f} s, step {self.steps}: time step {dt:.3e} s fell below "
+                f"{m.min_dt_ratio:g} x its initial value {self.dt_initial:.3e} s "
+                f"({criterion} limit)")
+        self.criterion_counts[criterion] += 1
+        self.dt_min = min(self.dt_min, dt)
+        self.dt_max = max(self.dt_max, dt)
+        dt = min(dt, dt_cap)
+        args = (p.x, p.z, p.vx, p.vz, p.rho, p.press, p.is_fluid, p.phase, p.drho, p.ax, p.az,
+                p.x_n, p.z_n, p.vx_n, p.vz_n, p.rho_n, m.rho0, m.b, m.gamma, dt,
+                self.periodic, 0.0, self.period)
+        predictor(*args)
+        self.evaluate()
+        corrector(*args)
+        self.t += dt
+        self.steps += 1
+        self._guard()
+        return dt
+
+    def _guard(self):
+        p, m = self.p, self.model
+        lo, hi = m.density_limits
+        a, why = check_state(p.x, p.z, p.rho, p.phase, m.rho0, lo, hi)
+        if why:
+            phase = m.phase_names[p.phase[a]]
+            kind = "fluid" if p.is_fluid[a] else "boundary"
+            if why == 1:
+                msg = f"non-finite position of {kind} particle {p.pid[a]}"
+            else:
+                msg = (f"density of {kind} particle {p.pid[a]} ({phase}) is "
+                       f"{p.rho[a] / m.rho0[p.phase[a]]:.3f} x rho0, outside [{lo:g}, {hi:g}]")
+            raise StabilityError(f"t = {self.t:.5f} s, step {self.steps}: {msg}")
+        speed = np.sqrt(p.vx * p.vx + p.vz * p.vz).max()
+        mach = speed / m.c0
+        self.max_mach = max(self.max_mach, mach)
+        if mach > m.mach_warning and not self.mach_warned:
+            self.mach_warned = True
+            warnings.warn(f"max|u|/c0 = {mach:.3f} exceeds {m.mach_warning:g} at t = "
+                          f"{self.t:.4f} s: raise physics.coefsound", RuntimeWarning, stacklevel=2)
+
+    # -- the run --------------------------------------------------------------
+    def run(self, t_end, output_interval, on_output=None, progress=True):
+        """Run to t_end, calling on_output(self) at t = 0 and every output_interval."""
+        n_out = int(round(t_end / output_interval))
+        instants = [k * output_interval for k in range(n_out + 1)]
+        if instants[-1] < t_end - 1e-12:
+            instants.append(t_end)
+        start = wallclock.perf_counter()
+        if on_output:
+            on_output(self)
+        fmt = "{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]"
+        bar = tqdm(total=t_end, unit="s", disable=not progress, leave=False, bar_format=fmt)
+        try:
+            for target in instants[1:]:
+                while self.t < target - 1e-12:
+                    dt = self.step(dt_cap=target - self.t)
+                    bar.update(dt)
+                    if self.steps % 50 == 0:
+                        bar.set_postfix_str(f"steps {self.steps}, dt {dt:.2e} s")
+                self.t = target  # remove round-off of the summed steps
+                if on_output:
+                    on_output(self)
+        finally:
+            bar.close()
+            self.wall_time_s += wallclock.perf_counter() - start

@@ -1,0 +1,101 @@
+"""Command line: run writes a CF dataset; bad input exits 2 naming the parameter and
+writes nothing; bench prints the JSON object of INTERFACES.md."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+import xarray as xr
+
+
+def solver(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "solver", *args], capture_output=True,
+                          text=True, cwd=cwd, timeout=600)
+
+
+def test_run_writes_cf_dataset(tmp_path):
+    out = tmp_path / "run"
+    r = solver("run", "still_water", "--out", str(out), "--dp", "0.05", "--t-end", "0.1",
+               "--set", "time.output_interval=0.05", "--threads", "1")
+    assert r.returncode == 0, r.stderr
+    ds = xr.open_dataset(out / "run.nc")
+    assert list(ds.time.values) == pytest.approx([0.0, 0.05, 0.1])
+    for name in ("front_position", "free_surface_elevation", "water_mass", "kinetic_energy",
+                 "potential_energy", "max_speed", "max_density_error", "floor_pressure"):
+        assert name in ds
+    for name, var in {**ds.data_vars, **ds.coords}.items():
+        assert "units" in var.attrs and "long_name" in var.attrs, name
+    assert ds.attrs["Conventions"] == "CF-1.8"
+    assert ds.attrs["tank.length"] == 1.0
+    assert ds.attrs["resolution.dp"] == 0.05
+    for key in ("dp", "n_particles", "n_steps", "wall_time_s", "solver_version",
+                "config_sha256", "history"):
+        assert key in ds.attrs
+    assert ds.free_surface_elevation.dims == ("time", "x")
+    assert (out / "scene.resolved.yaml").exists()
+
+
+def test_set_overrides_derived_geometry(tmp_path):
+    """--set column.width changes the tank too (tank.length = 4 * column.width)."""
+    out = tmp_path / "ko"
+    r = solver("run", "dam_break_ko", "--out", str(out), "--set", "column.width=0.2",
+               "--dp", "0.02", "--t-end", "0.02", "--no-progress")
+    assert r.returncode == 0, r.stderr
+    ds = xr.open_dataset(out / "run.nc")
+    assert ds.attrs["column.width"] == 0.2
+    assert ds.attrs["tank.length"] == pytest.approx(0.8)
+
+
+BAD = [
+    (["--set", "physics.cfl=0.9"], "physics.cfl"),
+    (["--set", "physics.nonsense=1"], "physics.nonsense"),
+    (["--set", "tank.length=-1"], "tank.length"),
+    (["--set", "tank.height=0"], "tank.height"),
+    (["--set", "fluid.water.z=[0, 0.7]"], "fluid.water.z"),
+    (["--set", "fluid.water.x=[-0.1, 0.5]"], "fluid.water.x"),
+    (["--set", "fluid.water.z=[0, 0.015]"], "fluid.water.z"),  # thinner than 2 dp
+    (["--dp", "0.2"], "resolution.dp"),
+    (["--dp", "-0.01"], "resolution.dp"),
+    (["--set", "probe.x=abc"], "probe.x"),
+    (["--set", "nothing.here=3"], "nothing.here"),
+]
+
+
+@pytest.mark.parametrize("extra, parameter", BAD)
+def test_bad_input_exits_2_naming_the_parameter(tmp_path, extra, parameter):
+    out = tmp_path / "bad"
+    r = solver("run", "still_water", "--out", str(out), "--no-progress", *extra)
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and parameter in lines[0], r.stderr
+    assert not out.exists()
+
+
+def test_missing_scene_file(tmp_path):
+    r = solver("run", str(tmp_path / "nope.yaml"), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "SCENE" in r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_unknown_key_in_scene_file(tmp_path):
+    scene = tmp_path / "s.yaml"
+    scene.write_text("tank: {length: 1, height: 1, colour: red}\n"
+                     "fluid: {w: {x: [0, 0.5], z: [0, 0.5]}}\nresolution: {dp: 0.05}\n"
+                     "time: {t_end: 0.1}\n")
+    r = solver("run", str(scene), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "tank.colour" in r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_bench_prints_interface_json():
+    r = solver("bench", "--scene", "still_water", "--dp", "0.05", "--steps", "5",
+               "--threads", "1", "--repeats", "1", "--json")
+    assert r.returncode == 0, r.stderr
+    result = json.loads(r.stdout)
+    for key in ("scene", "dp", "particles", "steps", "force_evaluations", "threads", "wall_s",
+                "particle_steps_per_s", "particle_evals_per_s", "jit_s", "peak_rss_mb"):
+        assert key in result
+    assert result["force_evaluations"] == 2 * result["steps"]
+    assert result["particle_evals_per_s"] == pytest.approx(
+        result["particles"] * result["force_evaluations"] / result["wall_s"])

@@ -1,0 +1,88 @@
+"""Water-phase verification cases of PHYSICS.md section 9 (1-3), against analytic
+solutions and the Koshizuka & Oka (1996) experiment."""
+
+import math
+
+import numpy as np
+import pytest
+from conftest import run_scene, series
+
+
+def test_still_water_is_hydrostatic_and_at_rest():
+    """Case 1: 1 s of still water; floor pressure within 3 % of rho g H, max speed
+    below 1 % of sqrt(g H), no particle through the floor or walls, mass exact."""
+    sim, rec, snaps = run_scene("still_water", dp=0.02, t_end=1.0, every=0.1)
+    depth, rho, g = 0.3, 1000.0, 9.81
+    t = series(rec, "time")
+    p_floor = series(rec, "floor_pressure")
+    settled = t >= 0.5
+    assert abs(p_floor[settled].mean() / (rho * g * depth) - 1.0) < 0.03
+    assert np.all(np.abs(p_floor[1:] / (rho * g * depth) - 1.0) < 0.05)
+    assert series(rec, "max_speed").max() < 0.01 * math.sqrt(g * depth)
+    assert series(rec, "n_outside").max() == 0
+    for s in snaps:
+        fluid = s["is_fluid"]
+        assert s["z"][fluid].min() > 0.0 and s["x"][fluid].min() > 0.0
+    mass = series(rec, "water_mass")
+    assert np.all(mass == mass[0])
+    assert mass[0] == pytest.approx(rho * 1.0 * depth, rel=1e-12)  # m = rho0 dp^2 per particle
+
+
+def test_dam_break_front_follows_koshizuka_oka(ko_data):
+    """Case 2: front within 20 % of the experiment for T <= 3.1, never ahead of Ritter.
+
+    L/30 particles across the column. No time shift, no extra viscosity: the
+    simulated gate opens instantly, so the front leads the experiment (about 19 % at
+    T = 2.7 here, as stock PySPH does); see the closing note of issue 2 for finer dp."""
+    sim, rec, _ = run_scene("dam_break_ko", ["resolution.dp=column.width / 30"])
+    width = sim.scene.get("column.width")
+    height = sim.scene.get("column.height")
+    g = 9.81
+    t = series(rec, "time")
+    front = series(rec, "front_position")
+    T = t * math.sqrt(2 * g / width)
+    data = ko_data[ko_data["T"] <= 3.1]
+    simulated = np.interp(data["T"], T, front / width)
+    rel = np.abs(simulated - data["Z"]) / data["Z"]
+    assert rel.max() < 0.20, f"worst deviation {rel.max():.3f}"
+    ritter = width + 2.0 * math.sqrt(g * height) * t
+    assert np.all(front <= ritter + 1e-12)
+    assert series(rec, "n_outside").max() == 0
+    mass = series(rec, "water_mass")
+    assert np.all(mass == mass[0])
+    assert series(rec, "max_density_error").max() < 0.05
+
+
+def test_poiseuille_profile_matches_analytic():
+    """Case 3: body-force-driven flow between plates; steady profile within 2 % of
+    u(z) = F z (D - z) / (2 nu) (relative to the centre speed)."""
+    sim, _, _ = run_scene("poiseuille")
+    p = sim.p
+    fluid = p.is_fluid
+    dp = sim.model.dp
+    gap = sim.scene.get("channel.gap")
+    force = sim.scene.get("physics.body_force_x")
+    nu = sim.scene.get("water.viscosity") / sim.scene.get("water.density")
+    k = np.floor(p.z[fluid] / dp).astype(int)
+    u = np.bincount(k, p.vx[fluid]) / np.bincount(k)
+    zc = (np.arange(len(u)) + 0.5) * dp
+    exact = force / (2 * nu) * zc * (gap - zc)
+    centre = force * gap**2 / (8 * nu)
+    assert np.abs(u - exact).max() < 0.02 * centre
+    assert np.abs(p.vz[fluid]).max() < 1e-3 * centre  # no cross-flow
+    assert p.z[fluid].min() > 0.0 and p.z[fluid].max() < gap
+
+
+def test_poiseuille_fluid_sticks_to_the_walls():
+    """No-slip walls (ghost velocity): the layer next to a plate moves as the analytic
+    profile with u = 0 on the plate face says, within 1.5 % of the centre speed."""
+    sim, _, _ = run_scene("poiseuille", t_end=0.6)
+    p = sim.p
+    dp = sim.model.dp
+    near_wall = p.is_fluid & (p.z < dp)
+    gap = sim.scene.get("channel.gap")
+    force = sim.scene.get("physics.body_force_x")
+    nu = sim.scene.get("water.viscosity") / sim.scene.get("water.density")
+    exact = force / (2 * nu) * 0.5 * dp * (gap - 0.5 * dp)
+    centre = force * gap**2 / (8 * nu)
+    assert abs(p.vx[near_wall].mean() - exact) < 0.015 * centre
