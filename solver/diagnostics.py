@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .geometry import WATER
+from .geometry import SEDIMENT, WATER
 from .kernel import kernel_array
 
 
@@ -53,6 +53,30 @@ def count_outside(p, length, periodic, solids):
     return int(bad.sum())
 
 
+def bed_top(x, z, grid_x, dp, floor):
+    """z_b(x): highest bed particle (+ dp/2) within dp of each grid point; `floor` where
+    none is (scoured down to the rigid bottom of the layer). The dp half-window keeps a
+    disordered but intact bed from showing one-bin holes."""
+    k = np.floor((x - (grid_x[0] - 0.5 * dp)) / dp).astype(np.int64)
+    top = np.full(len(grid_x) + 2, -np.inf)
+    for shift in (0, 1, 2):  # bins k-1, k, k+1 of grid point k (padded by one)
+        idx = k + shift
+        ok = (idx >= 0) & (idx < len(top))
+        np.maximum.at(top, idx[ok], z[ok] + 0.5 * dp)
+    top = top[1:-1]
+    return np.where(np.isfinite(top), top, floor)
+
+
+def bed_reach(values):
+    """x-interval of the bed grid: bed.grid if given, else the sediment blocks' extent."""
+    if values["bed"]["grid"] is not None:
+        return values["bed"]["grid"]
+    blocks = [b for b in values["fluid"].values() if b["phase"] == "sediment"]
+    if not blocks:
+        return None
+    return [min(b["x"][0] for b in blocks), max(b["x"][1] for b in blocks)]
+
+
 class Recorder:
     """Collects the diagnostics of one run; `sample` is the Simulation output hook."""
 
@@ -67,6 +91,17 @@ class Recorder:
         self.solids = sim.geometry.solids
         self.series = {}
         self.profiles = {}
+        reach = bed_reach(values)
+        self.with_sediment = sim.model.rheology is not None
+        if self.with_sediment and reach is not None:
+            self.on_bed = (self.x >= reach[0]) & (self.x <= reach[1])
+            sed_blocks = [b for b in values["fluid"].values() if b["phase"] == "sediment"]
+            self.bed_floor = min(b["z"][0] for b in sed_blocks)
+            self.bed_fraction = sim.model.rheology.bed_fraction
+            self.susp_fraction = sim.model.rheology.suspension_fraction
+            self.bed_initial = None
+        else:
+            self.on_bed = None
 
     def _add(self, store, name, value):
         store.setdefault(name, []).append(value)
@@ -93,3 +128,27 @@ class Recorder:
             self._add(s, "floor_pressure",
                       probe_pressure(p, self.probe["x"], self.probe["z"], m.h))
         self._add(self.profiles, "free_surface_elevation", free_surface(xw, zw, self.x, self.dp))
+        if self.with_sediment:
+            self._sample_sediment(p)
+
+    def _sample_sediment(self, p):
+        s = self.series
+        sed = p.is_fluid & (p.phase == SEDIMENT)
+        self._add(s, "sediment_mass", float(np.sort(p.mass[sed]).sum()))
+        self._add(s, "n_suspended", int(np.sum(p.cv[sed] < self.susp_fraction)))
+        if self.on_bed is None:
+            return
+        bed = sed & (p.cv >= self.bed_fraction)
+        zb = bed_top(p.x[bed], p.z[bed], self.x, self.dp, self.bed_floor)
+        zb = np.where(self.on_bed, zb, np.nan)
+        if self.bed_initial is None:
+            self.bed_initial = zb
+        scour = self.bed_initial - zb
+        self._add(self.profiles, "bed_elevation", zb)
+        self._add(self.profiles, "scour_depth", scour)
+        valid = np.isfinite(scour)
+        k = int(np.nanargmax(np.where(valid, scour, -np.inf)))
+        self._add(s, "max_scour_depth", float(scour[k]))
+        self._add(s, "max_scour_x", float(self.x[k]))
+        self._add(s, "eroded_area", float(np.nansum(np.clip(scour, 0.0, None)) * self.dp))
+        self._add(s, "deposited_area", float(np.nansum(np.clip(-scour, 0.0, None)) * self.dp))

@@ -46,6 +46,9 @@ class ForceParams(NamedTuple):
     laminar: bool  # False: Monaghan artificial viscosity for water (phase 0)
     alpha_visc: float
     wall_viscosity: float  # multiplies the viscous term with boundary neighbours
+    harmonic_mean: bool  # pair viscosity: harmonic (True) or arithmetic mean of mu_a, mu_b
+    sediment_phase: int  # phase index whose sediment fraction c_v is gathered
+    track_fraction: bool  # False in scenes without sediment (nothing is gathered)
 
 
 @njit(cache=True)
@@ -65,9 +68,10 @@ def hydrostatic_density_difference(dz, rho0, gamma, g_abs, c0):
 def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
              tau_xx, tau_xz, tau_zz, rho0_phase,
              ghost_vx, ghost_vz, cell_start, grid, prm,
-             drho, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out, ghost_vz_out):
-    """One force evaluation; writes drho/dt, acceleration, velocity gradient and
-    max_b |h u_ab.r_ab/(r^2+eta^2)| (for the time step) of every particle."""
+             drho, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out, ghost_vz_out, cv):
+    """One force evaluation; writes drho/dt, acceleration, velocity gradient,
+    max_b |h u_ab.r_ab/(r^2+eta^2)| (for the time step) of every particle, and the
+    sediment volume fraction c_v = sum_sed V_b W_ab / sum_fluid V_b W_ab of sediment."""
     n = x.shape[0]
     h = prm.h
     fac0 = -5.0 * prm.alpha / (h * h)
@@ -89,6 +93,10 @@ def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
         rho0a = rho0_phase[ph]
         # artificial viscosity is a water option; sediment always uses its rheology
         laminar_a = prm.laminar or ph != 0
+        sed_a = prm.track_fraction and fluid_a and ph == prm.sediment_phase
+        w_self = prm.alpha * mass[a] / rhoa  # V_a W(0): c_v includes the particle itself
+        cv_all = w_self
+        cv_sed = w_self
         cont = 0.0
         diff = 0.0
         fx = 0.0
@@ -145,6 +153,11 @@ def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
                         wu_sum += w * vx[b]
                         ww_sum += w * vz[b]
                         continue
+                    if sed_a and fluid_b:
+                        vw = volb * prm.alpha * t * t * t * t * (2.0 * q + 1.0)
+                        cv_all += vw
+                        if phase[b] == ph:
+                            cv_sed += vw
                     if not fluid_b:  # no-slip wall: viscous terms see the ghost velocity
                         dvx = vxa - ghost_vx[b]
                         dvz = vza - ghost_vz[b]
@@ -162,7 +175,11 @@ def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
                     dwdz -= volb * dvz * f * dz
                     if laminar_a:
                         mub = mu[b] if fluid_b else mua
-                        vf = mb * (mua + mub) / (rhoa * rhob) * f * r2 / (r2 + prm.viscous_eta2)
+                        if prm.harmonic_mean:  # 2 x the pair viscosity
+                            mu2 = 4.0 * mua * mub / (mua + mub)
+                        else:
+                            mu2 = mua + mub
+                        vf = mb * mu2 / (rhoa * rhob) * f * r2 / (r2 + prm.viscous_eta2)
                         if not fluid_b:
                             vf *= prm.wall_viscosity
                         fx += vf * dvx
@@ -199,6 +216,7 @@ def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
         gzx[a] = dwdx
         gzz[a] = dwdz
         visc_signal[a] = sig
+        cv[a] = cv_sed / cv_all if sed_a else 0.0
 
 
 @njit(parallel=True, cache=True)

@@ -12,12 +12,14 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from matplotlib.path import Path
 
 from .errors import InputError
 from .kernel import smoothing_length
 
 WATER = 0
-PHASES = {"water": WATER}
+SEDIMENT = 1
+PHASES = {"water": WATER, "sediment": SEDIMENT}
 _TOL = 1e-9
 
 
@@ -159,6 +161,7 @@ def build(values) -> Geometry:
     open_space = inside & ~in_solid_block
     solid &= _dilate(open_space, nl, periodic)
 
+    # fluid blocks in file order: a later block replaces an earlier one where they overlap
     fluid = np.zeros_like(X, bool)
     phase_site = np.zeros(X.shape, np.int32)
     rho0_site = np.full(X.shape, values["water"]["density"])
@@ -168,6 +171,7 @@ def build(values) -> Geometry:
             raise InputError(f"fluid.{name}", "no particle left after removing solids")
         fluid |= sites
         phase_site[sites] = PHASES[b["phase"]]
+        rho0_site[sites] = rest_density(values, b["phase"])
     p = _hydrostatic_pressure(fluid, solid, rho0_site, abs(values["physics"]["gravity"]), dp, nl)
 
     take = fluid | solid
@@ -178,6 +182,26 @@ def build(values) -> Geometry:
 
 
 def _inside(X, Z, block):
+    """Lattice sites whose centre lies in a rectangle or polygon block."""
+    if block.get("polygon") is not None:
+        path = Path(block["polygon"])
+        pts = np.column_stack([X.ravel(), Z.ravel()])
+        return path.contains_points(pts).reshape(X.shape)
     x0, x1 = block["x"]
     z0, z1 = block["z"]
     return (X >= x0) & (X < x1) & (Z >= z0) & (Z < z1)
+
+
+def has_water(values) -> bool:
+    return any(b["phase"] == "water" for b in values["fluid"].values())
+
+
+def rest_density(values, phase) -> float:
+    """rho0 of a phase: water, or saturated sediment (S2), or dry sediment without water."""
+    rho_w = values["water"]["density"]
+    if phase == "water":
+        return rho_w
+    sed = values["sediment"]
+    n = sed["porosity"]
+    pore = rho_w if has_water(values) else 0.0
+    return (1.0 - n) * sed["density"] + n * pore

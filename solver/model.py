@@ -1,4 +1,5 @@
-"""Numerical model derived from a scene: sound speed, smoothing length, EOS constants."""
+"""Numerical model derived from a scene: sound speed, smoothing length, EOS constants,
+per-phase properties and the sediment rheology."""
 
 import math
 from dataclasses import dataclass
@@ -8,7 +9,9 @@ import numpy as np
 from .eos import tait_b
 from .errors import InputError
 from .forces import ForceParams
+from .geometry import SEDIMENT, has_water, rest_density
 from .kernel import alpha_d, smoothing_length
+from .rheology import RheologyParams, drucker_prager
 
 
 @dataclass(frozen=True)
@@ -18,11 +21,12 @@ class Model:
     c0: float
     gamma: float
     gravity_z: float
-    rho0: np.ndarray  # per phase
+    rho0: np.ndarray  # per phase (0 water, 1 sediment)
     b: np.ndarray  # Tait B per phase
-    mu: np.ndarray  # dynamic viscosity per phase, Pa s
+    mu: np.ndarray  # initial dynamic viscosity per phase, Pa s
     phase_names: tuple
     forces: ForceParams
+    rheology: RheologyParams | None  # None: no sediment in the scene
     cfl: float
     sps: bool
     sps_cs_delta2: float
@@ -34,11 +38,13 @@ class Model:
 
 
 def reference_depth(values) -> float:
-    """H0 of c0 = coefsound sqrt(g H0): given, or the tallest water block."""
+    """H0 of c0 = coefsound sqrt(g H0): given, or the tallest fluid block."""
     given = values["physics"]["reference_depth"]
     if given is not None:
         return given
-    return max(b["z"][1] - b["z"][0] for b in values["fluid"].values() if b["phase"] == "water")
+    water = [b for b in values["fluid"].values() if b["phase"] == "water"]
+    blocks = water or list(values["fluid"].values())
+    return max(b["z"][1] - b["z"][0] for b in blocks)
 
 
 def build_model(values) -> Model:
@@ -55,9 +61,22 @@ def build_model(values) -> Model:
         c0 = ph["coefsound"] * math.sqrt(abs(g) * depth)
     gamma = ph["gamma"]
     rho_w = values["water"]["density"]
-    rho0 = np.array([rho_w])
+    mu_w = values["water"]["viscosity"]
+    sed = values.get("sediment")
+    with_sediment = any(b["phase"] == "sediment" for b in values["fluid"].values())
+    rho_s = rest_density(values, "sediment") if sed else rho_w
+    rho0 = np.array([rho_w, rho_s])
     b = np.array([tait_b(c0, r, gamma) for r in rho0])
-    mu = np.array([values["water"]["viscosity"]])
+    mu_b = sed["bingham_viscosity"] if sed else mu_w
+    mu0 = sed["mu0_factor"] * mu_b if sed else mu_w
+    mu = np.array([mu_w, mu0])
+    rheology = None
+    if with_sediment:
+        alpha_phi, kappa_c = drucker_prager(sed["friction_angle_deg"], sed["cohesion"])
+        rheology = RheologyParams(
+            alpha_phi=alpha_phi, kappa_c=kappa_c, mu_bingham=mu_b, mu0=mu0, mu_water=mu_w,
+            suspension_fraction=sed["suspension_fraction"], bed_fraction=sed["bed_fraction"],
+            rho_water=rho_w, rho_sediment=rho_s, g_abs=abs(g), saturated=has_water(values))
     diffusion = ph["density_diffusion"]
     delta_coef = 0.0 if diffusion == "none" else 2.0 * ph["delta"] * h * c0
     fp = ForceParams(
@@ -66,12 +85,15 @@ def build_model(values) -> Model:
         c0=c0, gravity_z=g, body_x=ph["body_force_x"], delta_coef=delta_coef,
         hydrostatic_correction=diffusion == "fourtakas", gamma=gamma,
         laminar=ph["viscosity"] == "laminar", alpha_visc=ph["alpha"],
-        wall_viscosity=ph["wall_viscosity"])
+        wall_viscosity=ph["wall_viscosity"], sediment_phase=SEDIMENT,
+        harmonic_mean=ph["viscosity_mean"] == "harmonic",
+        track_fraction=with_sediment)
     lo, hi = ph["density_limits"]
     if not (0.0 < lo < 1.0 < hi):
         raise InputError("physics.density_limits", "must bracket 1, e.g. [0.5, 2.0]")
     return Model(dp=dp, h=h, c0=c0, gamma=gamma, gravity_z=g, rho0=rho0, b=b, mu=mu,
-                 phase_names=("water",), forces=fp, cfl=ph["cfl"], sps=ph["sps"],
+                 phase_names=("water", "sediment"), forces=fp, rheology=rheology,
+                 cfl=ph["cfl"], sps=ph["sps"],
                  sps_cs_delta2=(ph["sps_cs"] * dp) ** 2, sps_ci_delta2=ph["sps_ci"] * dp * dp,
                  density_limits=(lo, hi), min_dt_ratio=ph["min_dt_ratio"],
                  mach_warning=ph["mach_warning"], reference_depth=depth)

@@ -23,6 +23,13 @@ VARIABLES = {
     "max_density_error": ("1", "maximum |rho/rho0 - 1| over fluid particles"),
     "mean_density_error": ("1", "mean |rho/rho0 - 1| over fluid particles"),
     "floor_pressure": ("Pa", "pressure at the probe point (Shepard interpolation)"),
+    "bed_elevation": ("m", "bed surface elevation (top of sediment with c_v >= bed fraction)"),
+    "scour_depth": ("m", "scour depth, initial minus current bed elevation (erosion > 0)"),
+    "max_scour_depth": ("m", "maximum scour depth over the bed grid"),
+    "max_scour_x": ("m", "position of the maximum scour depth"),
+    "eroded_area": ("m2", "eroded area per unit width (integral of positive scour)"),
+    "deposited_area": ("m2", "deposited area per unit width (integral of negative scour)"),
+    "n_suspended": ("1", "sediment particles in suspension (c_v below the suspension fraction)"),
     "step_count": ("1", "time steps taken so far"),
     "n_outside": ("1", "fluid particles outside the tank or inside a solid (must be 0)"),
 }
@@ -42,7 +49,7 @@ def _attr_value(v):
     if isinstance(v, bool):
         return int(v)
     if isinstance(v, list):
-        return np.asarray(v, dtype=float)
+        return np.asarray(v, dtype=float).ravel()
     return v
 
 

@@ -20,14 +20,18 @@ import yaml
 
 from .errors import InputError
 
-SCENE_DIR = Path(__file__).resolve().parent.parent / "params" / "scenes"
+PARAMS_DIR = Path(__file__).resolve().parent.parent / "params"
+SCENE_DIR = PARAMS_DIR / "scenes"
+MATERIALS_FILE = PARAMS_DIR / "materials.yaml"
+MATERIAL_KEYS = ("density", "grain_diameter", "porosity", "friction_angle_deg", "cohesion",
+                 "bingham_viscosity")
 
 
 @dataclass(frozen=True)
 class Param:
     """One scene entry: kind, default (None = required), accepted range."""
 
-    kind: str  # "float", "int", "bool", "str", "interval", "choice"
+    kind: str  # "float", "int", "bool", "str", "interval", "choice", "polygon"
     default: object = None
     lo: float | None = None  # exclusive lower bound unless lo_closed
     hi: float | None = None  # inclusive upper bound
@@ -58,6 +62,7 @@ PHYSICS = {
     "eta2_factor": _pos(0.01, hi=0.1),
     "viscous_eta2_factor": _nonneg(0.0, hi=0.1),
     "viscosity": Param("choice", "laminar", choices=("laminar", "artificial")),
+    "viscosity_mean": Param("choice", "harmonic", choices=("harmonic", "arithmetic")),
     "alpha": _nonneg(0.01, hi=1.0),
     "wall_viscosity": _nonneg(1.0, hi=10.0),
     "sps": Param("bool", True),
@@ -80,21 +85,39 @@ SCHEMA = {
     "physics": PHYSICS,
     "water": {"density": _pos(1000.0), "viscosity": _nonneg(1.0e-3)},
     "probe": {"x": Param("float"), "z": Param("float")},
+    "sediment": {
+        "material": Param("str", "pvc"),
+        "density": Param("float", None, lo=0.0, hi=20000.0, optional=True),
+        "grain_diameter": Param("float", None, lo=0.0, hi=1.0, optional=True),
+        "porosity": Param("float", None, lo=0.0, hi=0.95, lo_closed=True, optional=True),
+        "friction_angle_deg": Param("float", None, lo=0.0, hi=60.0, lo_closed=True,
+                                    optional=True),
+        "cohesion": Param("float", None, lo=0.0, lo_closed=True, optional=True),
+        "bingham_viscosity": Param("float", None, lo=0.0, optional=True),
+        "mu0_factor": Param("float", 1000.0, lo=1.0, hi=1e6, lo_closed=True),
+        "suspension_fraction": Param("float", 0.3, lo=0.0, hi=1.0),
+        "bed_fraction": Param("float", 0.5, lo=0.0, hi=1.0),
+    },
+    "bed": {"grid": Param("interval", None, optional=True)},
 }
 BLOCKS = {
-    "fluid": {"phase": Param("choice", "water", choices=("water",)),
-              "x": Param("interval"), "z": Param("interval")},
+    "fluid": {"phase": Param("choice", "water", choices=("water", "sediment")),
+              "x": Param("interval", None, optional=True),
+              "z": Param("interval", None, optional=True),
+              "polygon": Param("polygon", None, optional=True)},
     "solids": {"x": Param("interval"), "z": Param("interval"),
                "optional": Param("bool", False)},
 }
-OPTIONAL_SECTIONS = {"probe"}
-TOP_LEVEL = {"name", "description", "parameters"} | set(SCHEMA) | set(BLOCKS)
+OPTIONAL_SECTIONS = {"probe", "sediment"}
+TOP_LEVEL = {"name", "description", "parameters", "constraints"} | set(SCHEMA) | set(BLOCKS)
 
 _FUNCTIONS = {"sqrt": math.sqrt, "tan": math.tan, "sin": math.sin, "cos": math.cos,
               "radians": math.radians, "min": min, "max": max, "abs": abs}
 _OPS = {ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b,
         ast.Mult: lambda a, b: a * b, ast.Div: lambda a, b: a / b,
         ast.Pow: lambda a, b: a**b}
+_COMPARE = {ast.Lt: lambda a, b: a < b, ast.LtE: lambda a, b: a <= b,
+            ast.Gt: lambda a, b: a > b, ast.GtE: lambda a, b: a >= b}
 
 
 def _flatten(tree, prefix=""):
@@ -160,6 +183,14 @@ class _Evaluator:
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
             v = self._eval(node.operand, where, text)
             return -v if isinstance(node.op, ast.USub) else v
+        if isinstance(node, ast.Compare) and all(type(op) in _COMPARE for op in node.ops):
+            left = self._eval(node.left, where, text)
+            for op, comp in zip(node.ops, node.comparators, strict=True):
+                right = self._eval(comp, where, text)
+                if not _COMPARE[type(op)](left, right):
+                    return False
+                left = right
+            return True
         if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) \
                 and node.func.id in _FUNCTIONS and not node.keywords:
             args = [self._eval(a, where, text) for a in node.args]
@@ -189,6 +220,14 @@ def _check(param: Param, value, where):
         if value not in param.choices:
             raise InputError(where, f"must be one of {', '.join(param.choices)}, got {value!r}")
         return value
+    if param.kind == "polygon":
+        ok = isinstance(value, list) and len(value) >= 3 and all(
+            isinstance(v, list) and len(v) == 2
+            and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in v)
+            for v in value)
+        if not ok:
+            raise InputError(where, "must be a list of at least three [x, z] vertices")
+        return [[float(a), float(b)] for a, b in value]
     if param.kind == "interval":
         if not (isinstance(value, list) and len(value) == 2
                 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
@@ -217,6 +256,38 @@ def _check(param: Param, value, where):
     if param.hi is not None and value > param.hi:
         raise InputError(where, f"must be <= {param.hi:g}, got {value:g}")
     return value
+
+
+def _block_extent(block, where):
+    """A fluid block is a rectangle (x, z) or a polygon; x/z become its bounding box."""
+    poly = block.get("polygon")
+    if poly is None:
+        for axis in ("x", "z"):
+            if block[axis] is None:
+                raise InputError(f"{where}.{axis}", "is required (or give a polygon)")
+        return
+    if block["x"] is not None or block["z"] is not None:
+        raise InputError(f"{where}.polygon", "give either x/z or a polygon, not both")
+    xs = [v[0] for v in poly]
+    zs = [v[1] for v in poly]
+    block["x"] = [min(xs), max(xs)]
+    block["z"] = [min(zs), max(zs)]
+
+
+def load_materials():
+    return yaml.safe_load(MATERIALS_FILE.read_text())
+
+
+def _fill_material(sed):
+    """Properties the scene leaves unset come from the named material."""
+    materials = load_materials()
+    name = sed["material"]
+    if name not in materials:
+        raise InputError("sediment.material",
+                         f"unknown material '{name}' (known: {', '.join(materials)})")
+    for key in MATERIAL_KEYS:
+        if sed[key] is None:
+            sed[key] = float(materials[name][key])
 
 
 def _apply_override(raw, key, text):
@@ -272,6 +343,13 @@ class Scene:
             if not isinstance(v, (int, float)) or isinstance(v, bool):
                 raise InputError(name, f"must be a number, got {v!r}")
             out["parameters"][name] = float(v)
+        # constraints first: they name the parameter the user set, not a derived one
+        for name, expr in (raw.get("constraints") or {}).items():
+            ok = ev.value(expr, name)
+            if ok is not True and ok is not False:
+                raise InputError(f"constraints.{name}", f"'{expr}' is not a comparison")
+            if not ok:
+                raise InputError(name, f"violates the scene constraint '{expr}'")
         for section, spec in SCHEMA.items():
             given = raw.get(section)
             if given is None and section in OPTIONAL_SECTIONS:
@@ -305,6 +383,13 @@ class Scene:
                     out[section][bname][key] = _check(param, value, where)
         if not out["fluid"]:
             raise InputError("fluid", "a scene needs at least one fluid block")
+        for bname, block in out["fluid"].items():
+            _block_extent(block, f"fluid.{bname}")
+        if any(b["phase"] == "sediment" for b in out["fluid"].values()) \
+                and "sediment" not in out:
+            out["sediment"] = {k: p.default for k, p in SCHEMA["sediment"].items()}
+        if "sediment" in out:
+            _fill_material(out["sediment"])
         return out
 
     @staticmethod

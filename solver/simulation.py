@@ -10,10 +10,11 @@ from tqdm import tqdm
 from .cells import counting_sort, make_grid
 from .errors import StabilityError
 from .forces import interact, sps_stress
-from .geometry import WATER, build
+from .geometry import SEDIMENT, WATER, build
 from .integrator import check_state, corrector, predictor, time_step_limits
 from .model import build_model
 from .particles import Particles
+from .rheology import effective_pressure, sediment_viscosity
 
 CRITERIA = ("force", "acoustic", "viscous")
 
@@ -28,6 +29,8 @@ class Simulation:
         tank = self.values["tank"]
         self.periodic = tank["periodic_x"]
         self.period = tank["length"] if self.periodic else 0.0
+        self.column_x0 = 0.0  # dp-wide columns of the effective-pressure estimate
+        self.n_columns = int(round(tank["length"] / self.model.dp)) + 1
         self.t = 0.0
         self.steps = 0
         self.force_evaluations = 0
@@ -53,12 +56,24 @@ class Simulation:
                  p.tau_xx, p.tau_xz, p.tau_zz, m.rho0, p.ghost_vx, p.ghost_vz,
                  self.cell_start, self.grid, m.forces,
                  p.drho, p.ax, p.az, p.gxx, p.gxz, p.gzx, p.gzz, p.visc_signal,
-                 p.ghost_vx_out, p.ghost_vz_out)
+                 p.ghost_vx_out, p.ghost_vz_out, p.cv)
         p.swap_ghost()
         if m.sps:
             sps_stress(p.gxx, p.gxz, p.gzx, p.gzz, p.rho, p.is_fluid, p.phase, WATER,
                        m.sps_cs_delta2, m.sps_ci_delta2, p.tau_xx, p.tau_xz, p.tau_zz, p.nu_t)
+        if m.rheology is not None:  # scenes without sediment evaluate no rheology
+            effective_pressure(p.x, p.z, p.press, p.phase, p.is_fluid, p.cv, SEDIMENT,
+                               self.column_x0, m.dp, self.n_columns, m.rheology, p.p_eff)
+            sediment_viscosity(p.gxx, p.gxz, p.gzx, p.gzz, p.cv, p.p_eff, p.phase,
+                               p.is_fluid, SEDIMENT, m.rheology, p.mu, p.gamma_dot)
         self.force_evaluations += 1
+
+    def prime(self):
+        """One evaluation at t = 0 so that c_v, p' and the rheology exist before the
+        first output (not counted: a step still makes its own two evaluations)."""
+        self.sort()
+        self.evaluate()
+        self.force_evaluations -= 1
 
     def stable_dt(self):
         p, m = self.p, self.model
@@ -124,6 +139,8 @@ class Simulation:
         if instants[-1] < t_end - 1e-12:
             instants.append(t_end)
         start = wallclock.perf_counter()
+        if self.steps == 0:
+            self.prime()
         if on_output:
             on_output(self)
         fmt = "{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]"
