@@ -9,9 +9,8 @@ PERSISTENT_FLOAT = ("x", "z", "vx", "vz", "rho", "press", "mass", "mu",
                     "tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz")
 PERSISTENT_OTHER = ("phase", "is_fluid", "pid")
 # per-evaluation results and the start-of-step copies of the Symplectic scheme
-WORK = ("ghost_vx_out", "ghost_vz_out", "cv", "p_eff", "gamma_dot", "drho", "ax", "az", "gxx", "gxz", "gzx", "gzz",
-        "visc_signal",
-        "x_n", "z_n", "vx_n", "vz_n", "rho_n")
+WORK = ("ghost_vx_out", "ghost_vz_out", "cv", "p_eff", "gamma_dot", "drho", "ax", "az",
+        "gxx", "gxz", "gzx", "gzz", "visc_signal", "x_n", "z_n", "vx_n", "vz_n", "rho_n")
 
 
 class Particles:
