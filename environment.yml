@@ -16,6 +16,7 @@ dependencies:
   - hypothesis>=6.100
   - ruff>=0.5
   - snakemake>=8.10
+  - snakemake-executor-plugin-cluster-generic>=1.0
   - pip
   - pip:
       - -e .

@@ -122,6 +122,8 @@ class Recorder:
         rel = np.abs(p.rho[fluid] / m.rho0[p.phase[fluid]] - 1.0)
         self._add(s, "max_density_error", float(rel.max()) if rel.size else 0.0)
         self._add(s, "mean_density_error", float(rel.mean()) if rel.size else 0.0)
+        rel_w = rel[p.phase[fluid] == WATER]
+        self._add(s, "max_density_error_water", float(rel_w.max()) if rel_w.size else 0.0)
         self._add(s, "step_count", sim.steps)
         self._add(s, "n_outside", count_outside(p, self.length, self.periodic, self.solids))
         if self.probe is not None:

@@ -83,12 +83,16 @@ def time_step_limits(ax, az, visc_signal, mu, nu_t, rho, is_fluid, h, c0):
 
 
 @njit(cache=True)
-def check_state(x, z, rho, phase, rho0_phase, lo, hi):
-    """Index of the first particle that breaks a guard and why (0 = all fine)."""
+def check_state(x, z, rho, phase, is_fluid, rho0_phase, lo, hi, max_error):
+    """Index of the first particle that breaks a guard and why (0 = all fine):
+    1 non-finite position, 2 density outside [lo, hi] rho0, 3 a fluid particle's
+    |rho/rho0 - 1| above max_error (the weakly compressible model no longer holds)."""
     for a in range(x.shape[0]):
         if not (math.isfinite(x[a]) and math.isfinite(z[a])):
             return a, 1
         ratio = rho[a] / rho0_phase[phase[a]]
         if not (lo <= ratio <= hi):  # also catches NaN
             return a, 2
+        if is_fluid[a] and abs(ratio - 1.0) > max_error:
+            return a, 3
     return -1, 0

@@ -32,6 +32,7 @@ class Model:
     sps_cs_delta2: float
     sps_ci_delta2: float
     density_limits: tuple
+    density_error_limit: float
     min_dt_ratio: float
     mach_warning: float
     reference_depth: float
@@ -95,5 +96,6 @@ def build_model(values) -> Model:
                  phase_names=("water", "sediment"), forces=fp, rheology=rheology,
                  cfl=ph["cfl"], sps=ph["sps"],
                  sps_cs_delta2=(ph["sps_cs"] * dp) ** 2, sps_ci_delta2=ph["sps_ci"] * dp * dp,
-                 density_limits=(lo, hi), min_dt_ratio=ph["min_dt_ratio"],
+                 density_limits=(lo, hi), density_error_limit=ph["density_error_limit"],
+                 min_dt_ratio=ph["min_dt_ratio"],
                  mach_warning=ph["mach_warning"], reference_depth=depth)

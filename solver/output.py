@@ -2,6 +2,7 @@
 
 import datetime
 import os
+import resource
 import subprocess
 import sys
 from pathlib import Path
@@ -22,6 +23,7 @@ VARIABLES = {
     "max_speed": ("m s-1", "maximum fluid particle speed"),
     "max_density_error": ("1", "maximum |rho/rho0 - 1| over fluid particles"),
     "mean_density_error": ("1", "mean |rho/rho0 - 1| over fluid particles"),
+    "max_density_error_water": ("1", "maximum |rho/rho0 - 1| over water particles"),
     "floor_pressure": ("Pa", "pressure at the probe point (Shepard interpolation)"),
     "bed_elevation": ("m", "bed surface elevation (top of sediment with c_v >= bed fraction)"),
     "scour_depth": ("m", "scour depth, initial minus current bed elevation (erosion > 0)"),
@@ -84,6 +86,7 @@ def build_dataset(sim, recorder) -> xr.Dataset:
         "wall_time_s": sim.wall_time_s,
         "dt_initial_s": sim.dt_initial or 0.0, "dt_min_s": sim.dt_min, "dt_max_s": sim.dt_max,
         "max_mach": sim.max_mach,
+        "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
         "solver_version": __version__, "git_commit": git_commit(),
         "config_sha256": sim.scene.sha256,
         "history": f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')} "

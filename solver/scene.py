@@ -71,6 +71,8 @@ PHYSICS = {
     "boundary_layers": Param("int", None, lo=1.0, hi=10.0, lo_closed=True, optional=True),
     "mach_warning": _pos(0.1, hi=1.0),
     "density_limits": Param("interval", [0.5, 2.0]),
+    # fluid |rho/rho0 - 1| beyond which the run stops (weak compressibility lost)
+    "density_error_limit": _pos(0.05, hi=1.0),
     "min_dt_ratio": _pos(1e-4, hi=1.0),
 }
 

@@ -113,12 +113,18 @@ class Simulation:
     def _guard(self):
         p, m = self.p, self.model
         lo, hi = m.density_limits
-        a, why = check_state(p.x, p.z, p.rho, p.phase, m.rho0, lo, hi)
+        a, why = check_state(p.x, p.z, p.rho, p.phase, p.is_fluid, m.rho0, lo, hi,
+                             m.density_error_limit)
         if why:
             phase = m.phase_names[p.phase[a]]
             kind = "fluid" if p.is_fluid[a] else "boundary"
             if why == 1:
                 msg = f"non-finite position of {kind} particle {p.pid[a]}"
+            elif why == 3:
+                msg = (f"density error of {phase} particle {p.pid[a]} is "
+                       f"{abs(p.rho[a] / m.rho0[p.phase[a]] - 1):.3f}, above "
+                       f"physics.density_error_limit = {m.density_error_limit:g}: "
+                       f"lower physics.cfl or raise physics.coefsound")
             else:
                 msg = (f"density of {kind} particle {p.pid[a]} ({phase}) is "
                        f"{p.rho[a] / m.rho0[p.phase[a]]:.3f} x rho0, outside [{lo:g}, {hi:g}]")

@@ -99,3 +99,18 @@ def test_bench_prints_interface_json():
     assert result["force_evaluations"] == 2 * result["steps"]
     assert result["particle_evals_per_s"] == pytest.approx(
         result["particles"] * result["force_evaluations"] / result["wall_s"])
+
+
+def test_snapshots_are_vtk_particles(tmp_path):
+    import meshio
+
+    out = tmp_path / "snap"
+    r = solver("run", "still_water", "--out", str(out), "--dp", "0.05", "--t-end", "0.1",
+               "--set", "time.output_interval=0.05", "--snapshots", "--no-progress")
+    assert r.returncode == 0, r.stderr
+    files = sorted((out / "particles").glob("*.vtu"))
+    assert len(files) == 3
+    mesh = meshio.read(files[-1])
+    ds = xr.open_dataset(out / "run.nc")
+    assert len(mesh.points) == ds.attrs["n_particles"]
+    assert {"velocity", "density", "pressure", "phase"} <= set(mesh.point_data)

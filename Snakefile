@@ -1,0 +1,28 @@
+# Dam-break scour study: params/ -> 15 SPH runs -> results/study.nc, figures, optimum.
+# snakemake --cores 2   (profiles: workflow/profiles/{default,paper,test,slurm,cluster-generic})
+
+from snakemake.utils import min_version
+
+min_version("8.10")
+
+
+configfile: "params/study.yaml"
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/gather.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/convergence.smk"
+
+
+rule all:
+    input:
+        "results/study.nc",
+        "results/catalogue.csv",
+        "results/optimum.json",
+        figure_files(),
+    default_target: True

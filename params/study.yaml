@@ -1,0 +1,29 @@
+# The apron / end-barrier study of shared/design/STUDY.md (Parizadeh & Akbari 2022).
+# Validated against workflow/schemas/config.schema.yaml; profiles in workflow/profiles/
+# override the resolution and times (default: this file; paper: dp = 0.005; test: tiny).
+scene: study_case
+grid: params/study_grid.tsv          # apron length x barrier height, integer millimetres
+dp: 0.0125                           # m; the smallest barrier (25 mm) is two particles tall
+t_end: 2.0                           # s of physical time (STUDY.md)
+output_interval: 0.05                # s
+analysis_window: [0.0, 2.0]          # s; the max scour depth is the maximum over it
+profile_time: 1.8                    # s; Fig 7 bed profiles (before the reflected wave)
+snapshot_times: [1.2, 1.8]           # s; Fig 5/6 snapshots
+threads_per_case: 1
+extra_set: []                        # further --set key=value for every case
+resources:
+  mem_mb: 1000
+  runtime_min_per_case: 30
+# Speed against accuracy (snakemake --cores 2 convergence): a resolution ladder of two
+# cases, and the time-step (CFL) and sound-speed (coefsound) knobs at one dp. dp must
+# keep the geometry on the lattice (0.1 m bed, 25 mm barrier): 0.0075 m does not, so the
+# ladder uses 6.25 mm; levels with a barrier under two particles are skipped.
+convergence:
+  cases: [[500, 25], [500, 0]]        # [apron length, barrier height] in mm
+  dp_um: [20000, 12500, 10000, 6250, 5000]
+  profile_time: 1.8
+  knobs:
+    case: [500, 25]
+    dp_um: 12500
+    cfl: [0.1, 0.2, 0.3]
+    coefsound: [10, 20, 40]

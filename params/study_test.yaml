@@ -1,0 +1,8 @@
+# Overlay of params/study.yaml for the test profile: 2 x 2 cases, dp = 0.025, 0.3 s.
+grid: params/study_grid_test.tsv
+dp: 0.025
+t_end: 0.3
+output_interval: 0.05
+analysis_window: [0.0, 0.3]
+profile_time: 0.3
+snapshot_times: [0.1, 0.3]

@@ -1,0 +1,121 @@
+"""Speed against a peer, side by side: PySPH 1.0b2's stock 2-D dam break
+(pysph.examples.dam_break_2d, WCSPH, --openmp) and our dam_break_ko scene at the same
+geometry (column 1 x 2, tank 4 wide), the same dx and thread count; wall time,
+particle-evaluations/s and both fronts against Koshizuka & Oka. Each code runs once to
+compile (excluded) and is then timed. Needs `pip install pysph==1.0b2` (extra `bench`)."""
+
+import glob
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def pysph_available() -> bool:
+    try:
+        import pysph  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _front(x, dx):
+    """Largest x of the fluid connected to the main body (same rule as ours)."""
+    from .diagnostics import front_position
+
+    return front_position(np.asarray(x), 2 * 1.3 * dx)
+
+
+def run_pysph(dx, tf, threads, delta_sph):
+    """Run PySPH's example; return wall time, particles, steps and fronts (t, x)."""
+    from pysph.solver.utils import load
+
+    out = Path(tempfile.mkdtemp(prefix="pysph_db_"))
+    cmd = [sys.executable, "-m", "pysph.examples.dam_break_2d", "--openmp", "--tf", str(tf),
+           "--dx", str(dx), "-d", str(out), "--pfreq", "100000000"]
+    if delta_sph:
+        cmd.append("--delta-sph")
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    subprocess.run(cmd + ["--tf", str(10 * 1e-4)], env=env, check=True, capture_output=True)
+    for f in out.glob("*.npz"):
+        f.unlink()
+    t0 = time.perf_counter()
+    subprocess.run(cmd, env=env, check=True, capture_output=True)
+    wall = time.perf_counter() - t0
+    fronts = []
+    steps = 0
+    n = 0
+    for f in sorted(glob.glob(str(out / "*.npz")), key=os.path.getmtime):
+        data = load(f)
+        fluid = data["arrays"]["fluid"]
+        t = float(data["solver_data"]["t"])
+        steps = max(steps, int(data["solver_data"]["count"]))
+        n = fluid.get_number_of_particles() + data["arrays"]["boundary"]\
+            .get_number_of_particles()
+        fronts.append((t, _front(fluid.x, dx)))
+    return {"wall_s": wall, "particles": n, "steps": steps, "force_evaluations": steps,
+            "particle_evals_per_s": n * steps / wall, "fronts": fronts}
+
+
+def run_ours(dx, tf, threads):
+    """Our dam_break_ko with L = 1 (the PySPH geometry) at the same dx."""
+    import numba
+
+    from .diagnostics import Recorder
+    from .scene import load_scene
+    from .simulation import Simulation
+
+    numba.set_num_threads(threads)
+    over = ["column.width=1.0", f"time.t_end={tf}", "time.output_interval=0.05"]
+    warm = Simulation(load_scene("dam_break_ko", over, dp=dx))
+    warm.step()
+    sim = Simulation(load_scene("dam_break_ko", over, dp=dx))
+    rec = Recorder(sim)
+    sim.run(tf, 0.05, on_output=rec.sample, progress=False)
+    n, steps = sim.p.n, sim.steps
+    return {"wall_s": sim.wall_time_s, "particles": n, "steps": steps,
+            "force_evaluations": sim.force_evaluations,
+            "particle_evals_per_s": n * sim.force_evaluations / sim.wall_time_s,
+            "fronts": list(zip(rec.series["time"], rec.series["front_position"],
+                               strict=True))}
+
+
+def ko_deviation(fronts, data_path, L=1.0, g=9.81):
+    """Largest |Z_sim - Z_exp| / Z_exp over the experiment's points the run covers."""
+    import pandas as pd
+
+    data = pd.read_csv(data_path, comment="#")
+    t, x = (np.asarray(v) for v in zip(*fronts, strict=True))
+    T = t * math.sqrt(2 * g / L)
+    pts = data[(data["T"] <= T.max()) & (data["T"] >= T.min())]
+    z = np.interp(pts["T"], T, x / L)
+    return float(np.max(np.abs(z - pts["Z"]) / pts["Z"])) if len(pts) else math.nan
+
+
+def compare(dx=0.03, tf=0.7, threads=2, data_path=None):
+    if not pysph_available():
+        raise RuntimeError("PySPH is not installed: pip install pysph==1.0b2 (extra 'bench')")
+    ours = run_ours(dx, tf, threads)
+    result = {"dx": dx, "tf": tf, "threads": threads, "ours": ours}
+    for name, delta in (("pysph", False), ("pysph_delta_sph", True)):
+        peer = run_pysph(dx, tf, threads, delta)
+        result[name] = peer
+        result[f"wall_ratio_{name}_over_ours"] = peer["wall_s"] / ours["wall_s"]
+        result[f"evals_ratio_ours_over_{name}"] = (ours["particle_evals_per_s"]
+                                                   / peer["particle_evals_per_s"])
+    if data_path and Path(data_path).exists():
+        for name in ("ours", "pysph", "pysph_delta_sph"):
+            result[f"ko_max_deviation_{name}"] = ko_deviation(result[name]["fronts"],
+                                                              data_path)
+    return result
+
+
+if __name__ == "__main__":
+    print(json.dumps(compare(data_path=sys.argv[1] if len(sys.argv) > 1 else None),
+                     indent=1))

@@ -1,0 +1,27 @@
+"""GCI / observed order against manufactured sequences with known order."""
+
+import math
+
+import numpy as np
+import pytest
+
+from solver.convergence import observed_order
+
+
+@pytest.mark.parametrize("p_true", [1.0, 2.0, 1.5])
+def test_recovers_known_order_with_non_constant_ratio(p_true):
+    h = np.array([0.005, 0.0075, 0.01])
+    f = 0.04 + 3.0 * h**p_true  # f_exact = 0.04
+    res = observed_order(h, f)
+    assert res["p"] == pytest.approx(p_true, rel=1e-6)
+    assert res["extrapolated"] == pytest.approx(0.04, rel=1e-6)
+    assert res["kind"] == "monotone"
+    # GCI brackets the true error of the fine value (Fs = 1.25 > 1)
+    assert res["uncertainty"] > abs(f[0] - 0.04)
+
+
+def test_oscillatory_and_converged_sequences_are_flagged():
+    assert observed_order([1, 2, 4], [1.0, 1.1, 0.95])["kind"] == "oscillatory"
+    res = observed_order([1, 2, 4], [1.0, 1.0, 1.2])
+    assert res["kind"] == "converged" and res["gci"] == 0.0
+    assert math.isnan(observed_order([1, 2, 4], [1.0, 2.0, 2.1])["gci"])  # diverging

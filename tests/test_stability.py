@@ -1,0 +1,152 @@
+"""Stability at the extremes: the study cases, the knobs at their limits, a long run,
+bitwise reproducibility. Each run either completes within the guards or stops with the
+documented StabilityError; accepted ranges are enforced at input."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import ROOT, run_scene, series
+from solver.errors import InputError, StabilityError
+from solver.scene import load_scene
+from solver.simulation import Simulation
+
+GRID = pd.read_csv(ROOT / "params" / "study_grid.tsv", sep="\t")
+CASES = [(r.apron_length_mm / 1000, r.barrier_height_mm / 1000) for r in GRID.itertuples()]
+
+
+def assert_sound(sim, rec, water_density_error=0.03):
+    """The guards a completed run must satisfy."""
+    assert series(rec, "n_outside").max() == 0
+    for key in ("water_mass", "sediment_mass"):
+        if key in rec.series:
+            m = series(rec, key)
+            assert np.all(m == m[0]), key
+    for key, values in rec.series.items():
+        assert np.all(np.isfinite(np.asarray(values, dtype=float))), key
+    assert np.all(np.isfinite(sim.p.x)) and np.all(np.isfinite(sim.p.z))
+    assert series(rec, "max_density_error_water").max() < water_density_error
+
+
+@pytest.mark.parametrize("L, H", CASES)
+def test_study_cases_start_soundly(L, H):
+    """All 15 study cases at the coarsest dp the 25 mm barrier allows (0.0125 m), 0.15 s
+    (the full 2 s of each is the slow test below and the default snakemake run)."""
+    sim, rec, _ = run_scene("study_case", [f"apron.length={L}", f"barrier.height={H}"],
+                            dp=0.0125, t_end=0.15)
+    assert_sound(sim, rec)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("L, H", CASES)
+def test_study_cases_full_run(L, H):
+    sim, rec, _ = run_scene("study_case", [f"apron.length={L}", f"barrier.height={H}"],
+                            dp=0.0125)
+    # 3 % is met in the first second; wall impacts of the jet later reach 4-5 % at this
+    # coarsest dp (closing note of issue 5), so the run-time guard is the bound here
+    assert_sound(sim, rec, water_density_error=sim.model.density_error_limit)
+
+
+@pytest.mark.slow
+def test_tallest_barrier_at_fine_resolution():
+    sim, rec, _ = run_scene("study_case", ["barrier.height=0.1"], dp=0.00625)
+    assert_sound(sim, rec)
+
+
+def _completes_or_stops_cleanly(overrides, dp, t_end):
+    try:
+        sim, rec, _ = run_scene("study_case", overrides, dp=dp, t_end=t_end)
+    except StabilityError as exc:
+        assert "t = " in str(exc) and "step" in str(exc)  # the documented clear error
+        return None
+    assert_sound(sim, rec, water_density_error=sim.model.density_error_limit)
+    return sim
+
+
+@pytest.mark.parametrize("overrides, dp", [
+    (["physics.cfl=0.4", "barrier.height=0.1"], 0.02),  # the largest CFL accepted
+    (["physics.coefsound=10", "barrier.height=0.1"], 0.02),  # the softest sound speed
+    (["barrier.height=0.025"], 0.0125),  # the barrier only two particles tall
+])
+def test_knobs_at_their_limits(overrides, dp):
+    _completes_or_stops_cleanly(overrides, dp, t_end=0.8)
+
+
+@pytest.mark.parametrize("override, parameter", [
+    ("physics.cfl=0.5", "physics.cfl"),
+    ("physics.cfl=0", "physics.cfl"),
+    ("physics.coefsound=0", "physics.coefsound"),
+    ("physics.coefsound=500", "physics.coefsound"),
+    ("physics.coefh=3", "physics.coefh"),
+    ("physics.delta=2", "physics.delta"),
+])
+def test_out_of_range_knobs_are_rejected(override, parameter):
+    with pytest.raises(InputError) as err:
+        load_scene("study_case", [override])
+    assert err.value.parameter == parameter
+
+
+def test_barrier_under_two_particles_is_rejected():
+    with pytest.raises(InputError) as err:
+        Simulation(load_scene("study_case", ["barrier.height=0.025"], dp=0.02))
+    assert err.value.parameter == "solids.barrier.z"
+
+
+def test_guard_stops_a_blown_up_run_with_a_clear_error():
+    """A run pushed past its validity must stop with StabilityError naming the cure,
+    not write garbage: a tight density-error limit trips on the first impact."""
+    with pytest.raises(StabilityError, match="physics.density_error_limit"):
+        run_scene("dam_break_ko", ["physics.density_error_limit=0.004"], dp=0.0146)
+
+
+def test_stability_error_exits_3_and_writes_nothing(tmp_path):
+    import subprocess
+    import sys
+
+    out = tmp_path / "unstable"
+    r = subprocess.run([sys.executable, "-m", "solver", "run", "dam_break_ko", "--out",
+                        str(out), "--dp", "0.0146", "--no-progress",
+                        "--set", "physics.density_error_limit=0.004"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 3 and "unstable" in r.stderr
+    assert not (out / "run.nc").exists()
+
+
+def _long_run(t_end, dp):
+    sim, rec, _ = run_scene("study_case", ["barrier.height=0"], dp=dp, t_end=t_end)
+    energy = series(rec, "kinetic_energy") + series(rec, "potential_energy")
+    assert energy.max() <= 1.01 * energy[0]
+    assert_sound(sim, rec, water_density_error=0.05)
+    return sim, rec
+
+
+def test_long_run_short_variant():
+    """3 s at dp = 0.025: energy never above 1.01 x its initial value."""
+    _long_run(3.0, 0.025)
+
+
+@pytest.mark.slow
+def test_long_run_ten_seconds():
+    """10 s at dp = 0.02: energy bounded, the water comes to rest (kinetic energy below
+    2 % of its peak), the bed far downstream of the scour hole does not drift."""
+    sim, rec = _long_run(10.0, 0.02)
+    ke = series(rec, "kinetic_energy")
+    assert ke[-1] < 0.02 * ke.max()
+    bed = np.asarray(rec.profiles["bed_elevation"])
+    far = rec.x > rec.x.max() - 0.3
+    assert np.nanmax(np.abs(bed[-1, far] - bed[0, far])) < 2 * 0.02
+
+
+def test_bitwise_reproducible():
+    """Same scene, same threads, same machine: identical data."""
+    runs = [run_scene("study_case", ["barrier.height=0.05"], dp=0.025, t_end=0.2)[1]
+            for _ in range(2)]
+    for key in runs[0].series:
+        assert np.array_equal(np.asarray(runs[0].series[key]),
+                              np.asarray(runs[1].series[key]), equal_nan=True), key
+    for key in runs[0].profiles:
+        assert np.array_equal(np.asarray(runs[0].profiles[key]),
+                              np.asarray(runs[1].profiles[key]), equal_nan=True), key
+    assert math.isfinite(runs[0].series["max_scour_depth"][-1])

@@ -1,0 +1,124 @@
+"""The Snakemake study pipeline on the tiny `test` profile, end to end, in a temporary
+copy of the project; the default profile's schedule; the cluster-generic profile with a
+local submit command; re-runs touch only what changed."""
+
+import json
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from conftest import ROOT
+
+TEST_CONFIG = ["--configfiles", "params/study.yaml", "params/study_test.yaml"]
+
+
+def project_copy(tmp: Path) -> Path:
+    dest = tmp / "project"
+    dest.mkdir()
+    shutil.copy(ROOT / "Snakefile", dest)
+    for folder in ("workflow", "params"):
+        shutil.copytree(ROOT / folder, dest / folder)
+    return dest
+
+
+def snakemake(cwd, *args, timeout=900):
+    r = subprocess.run(["snakemake", *args], cwd=cwd, capture_output=True, text=True,
+                       timeout=timeout)
+    return r
+
+
+def scheduled(output: str, rule: str) -> int:
+    m = re.search(rf"^{rule}\s+(\d+)\s*$", output, re.M)
+    return int(m.group(1)) if m else 0
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    project = project_copy(tmp_path_factory.mktemp("wf"))
+    r = snakemake(project, "--workflow-profile", "workflow/profiles/test")
+    assert r.returncode == 0, r.stderr[-3000:]
+    return project
+
+
+def test_study_dataset_has_dimensions_and_provenance(finished):
+    ds = xr.open_dataset(finished / "results" / "study.nc")
+    for dim, n in (("apron_length", 2), ("barrier_height", 2)):
+        assert ds.sizes[dim] == n
+    assert {"time", "x"} <= set(ds.dims)
+    assert ds.bed_elevation.dims == ("apron_length", "barrier_height", "time", "x")
+    assert ds.max_scour_depth.dims == ("apron_length", "barrier_height")
+    for key in ("solver_version", "git_commit", "config_sha256", "history", "Conventions"):
+        assert key in ds.attrs
+    for name, var in ds.variables.items():
+        assert "units" in var.attrs, name
+    assert list(ds.barrier_height.values) == [0.0, 0.05]
+
+
+def test_figures_exist_and_are_not_empty(finished):
+    figures = sorted((finished / "results" / "figures").glob("*.png"))
+    assert len(figures) == 5
+    assert all(f.stat().st_size > 10_000 for f in figures)
+
+
+def test_optimum_is_the_least_scour_case(finished):
+    best = json.loads((finished / "results" / "optimum.json").read_text())
+    ds = xr.open_dataset(finished / "results" / "study.nc")
+    table = ds.max_scour_depth
+    assert best["max_scour_depth"] == pytest.approx(float(table.min()))
+    assert float(table.sel(apron_length=best["apron_length"],
+                           barrier_height=best["barrier_height"])) == best["max_scour_depth"]
+    if best["barrier_height"] > 0:
+        assert best["ratio_L_over_H"] == pytest.approx(best["apron_length"]
+                                                       / best["barrier_height"])
+    else:
+        assert best["ratio_L_over_H"] is None
+
+
+def test_catalogue_has_one_row_per_run(finished):
+    import pandas as pd
+
+    cat = pd.read_csv(finished / "results" / "catalogue.csv")
+    assert len(cat) == 4 and set(cat["status"]) == {"ok"}
+    for col in ("apron_length", "barrier_height", "dp", "particles", "steps", "wall_time_s",
+                "max_scour_depth", "solver_version"):
+        assert col in cat
+
+
+def test_nothing_to_redo_then_only_the_new_case(finished):
+    r = snakemake(finished, "-n", *TEST_CONFIG)
+    assert r.returncode == 0 and scheduled(r.stdout, "simulate") == 0, r.stdout[-2000:]
+    grid = finished / "params" / "study_grid_test.tsv"
+    grid.write_text(grid.read_text() + "750\t50\n")
+    r = snakemake(finished, "-n", *TEST_CONFIG)
+    assert scheduled(r.stdout, "simulate") == 1, r.stdout[-2000:]
+
+
+def test_default_profile_schedules_fifteen_runs(tmp_path):
+    project = project_copy(tmp_path)
+    r = snakemake(project, "-n")
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert scheduled(r.stdout, "simulate") == 15
+
+
+def test_lint_is_clean():
+    r = snakemake(ROOT, "--lint")
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+
+
+def test_cluster_generic_profile_submits_and_completes(tmp_path):
+    """The cluster profile, with its local submit command, runs two cases for real."""
+    project = project_copy(tmp_path)
+    grid = project / "params" / "study_grid_test.tsv"
+    grid.write_text("apron_length_mm\tbarrier_height_mm\n250\t0\n500\t50\n")
+    r = snakemake(project, "results/study.nc", "--workflow-profile",
+                  "workflow/profiles/cluster-generic", *TEST_CONFIG)
+    assert r.returncode == 0, r.stderr[-3000:]
+    ds = xr.open_dataset(project / "results" / "study.nc")
+    for L, H in ((0.25, 0.0), (0.5, 0.05)):  # the two cases run; the others are NaN
+        assert np.isfinite(float(ds.max_scour_depth.sel(apron_length=L, barrier_height=H)))
+    assert int(np.isnan(ds.max_scour_depth.values).sum()) == 2

@@ -1,0 +1,102 @@
+rule ladder_run:
+    """One level of the resolution ladder."""
+    output:
+        run="results/convergence/ladder/{case}_dp{dp_um}/run.nc",
+        resolved="results/convergence/ladder/{case}_dp{dp_um}/scene.resolved.yaml",
+    params:
+        scene=config["scene"],
+        dp=lambda w: int(w.dp_um) / 1e6,
+        t_end=config["t_end"],
+        overrides=case_sets,
+    threads: 2
+    resources:
+        mem_mb=2000,
+        runtime=300,
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/ladder/{case}_dp{dp_um}.log",
+    benchmark:
+        "results/benchmarks/ladder/{case}_dp{dp_um}.tsv"
+    script:
+        "../scripts/simulate.py"
+
+
+rule knob_run:
+    """One setting of the time-step safety factor (CFL x 100) and sound-speed factor."""
+    output:
+        run="results/convergence/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}/run.nc",
+        resolved="results/convergence/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}/scene.resolved.yaml",
+    params:
+        scene=config["scene"],
+        dp=lambda w: int(w.dp_um) / 1e6,
+        t_end=config["t_end"],
+        overrides=lambda w: case_sets(w)
+        + [f"physics.cfl={int(w.cfl) / 100}", f"physics.coefsound={w.cs}"],
+    threads: 2
+    resources:
+        mem_mb=1000,
+        runtime=60,
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}.log",
+    benchmark:
+        "results/benchmarks/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}.tsv"
+    script:
+        "../scripts/simulate.py"
+
+
+rule convergence_tables:
+    """Ladder table, observed order and GCI, knob table, cost-against-error figure."""
+    input:
+        ladder=[f"results/convergence/ladder/{c}_dp{d}/run.nc" for c, d in ladder_runs()],
+        knobs=[f"results/convergence/knobs/{c}_dp{d}_cfl{f}_cs{s}/run.nc"
+               for c, d, f, s in knob_runs()],
+    output:
+        netcdf="results/convergence.nc",
+        ladder="results/convergence.csv",
+        gci="results/convergence_gci.csv",
+        knobs="results/knobs.csv",
+        figure=report("results/figures/convergence_cost_vs_error.png",
+                      caption="../report/convergence.rst", category="Speed and accuracy"),
+    params:
+        ladder=ladder_runs(),
+        knobs=knob_runs(),
+        profile_time=config["convergence"]["profile_time"],
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/convergence.log",
+    benchmark:
+        "results/benchmarks/convergence.tsv"
+    script:
+        "../scripts/convergence.py"
+
+
+rule figures_with_uncertainty:
+    """Fig 8 / 9 with GCI error bars on the cases of the resolution ladder."""
+    input:
+        study="results/study.nc",
+        optimum="results/optimum.json",
+        gci="results/convergence_gci.csv",
+    output:
+        vs_height=report("results/figures/fig8_scour_vs_barrier_height_gci.png",
+                         caption="../report/fig8.rst", category="Maximum scour"),
+        vs_length=report("results/figures/fig9_scour_vs_apron_length_gci.png",
+                         caption="../report/fig9.rst", category="Maximum scour"),
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/figures_with_uncertainty.log",
+    benchmark:
+        "results/benchmarks/figures_with_uncertainty.tsv"
+    script:
+        "../scripts/figures_with_uncertainty.py"
+
+
+rule convergence:
+    """Target: snakemake --cores 2 convergence"""
+    input:
+        rules.convergence_tables.output,
+        rules.figures_with_uncertainty.output,

@@ -1,0 +1,52 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: configuration of the apron / end-barrier study
+type: object
+properties:
+  scene: {type: string}
+  grid: {type: string}
+  dp: {type: number, exclusiveMinimum: 0, maximum: 0.05}
+  t_end: {type: number, exclusiveMinimum: 0}
+  output_interval: {type: number, exclusiveMinimum: 0}
+  analysis_window:
+    type: array
+    items: {type: number, minimum: 0}
+    minItems: 2
+    maxItems: 2
+  profile_time: {type: number, minimum: 0}
+  snapshot_times:
+    type: array
+    items: {type: number, minimum: 0}
+    minItems: 1
+  threads_per_case: {type: integer, minimum: 1}
+  extra_set:
+    type: array
+    items: {type: string, pattern: "^[A-Za-z0-9_.]+=.+$"}
+  resources:
+    type: object
+    properties:
+      mem_mb: {type: integer, minimum: 100}
+      runtime_min_per_case: {type: number, exclusiveMinimum: 0}
+    required: [mem_mb, runtime_min_per_case]
+  convergence:
+    type: object
+    properties:
+      cases:
+        type: array
+        items: {type: array, items: {type: integer, minimum: 0}, minItems: 2, maxItems: 2}
+      dp_um:
+        type: array
+        items: {type: integer, minimum: 500}
+        minItems: 3
+      profile_time: {type: number, minimum: 0}
+      knobs:
+        type: object
+        properties:
+          case: {type: array, items: {type: integer, minimum: 0}, minItems: 2, maxItems: 2}
+          dp_um: {type: integer, minimum: 500}
+          cfl: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.4}}
+          coefsound: {type: array, items: {type: number, exclusiveMinimum: 0}}
+        required: [case, dp_um, cfl, coefsound]
+    required: [cases, dp_um, profile_time, knobs]
+required: [scene, grid, dp, t_end, output_interval, analysis_window, profile_time,
+           snapshot_times, threads_per_case, resources]
+additionalProperties: false
