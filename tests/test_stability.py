@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-
 from conftest import ROOT, run_scene, series
+
 from solver.errors import InputError, StabilityError
 from solver.scene import load_scene
 from solver.simulation import Simulation

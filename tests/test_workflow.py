@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-
 from conftest import ROOT
 
 TEST_CONFIG = ["--configfiles", "params/study.yaml", "params/study_test.yaml"]
