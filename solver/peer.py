@@ -8,6 +8,7 @@ import glob
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -46,18 +47,22 @@ def run_pysph(dx, tf, threads, delta_sph):
     for f in out.glob("*.npz"):
         f.unlink()
     t0 = time.perf_counter()
-    subprocess.run(cmd, env=env, check=True, capture_output=True)
+    done = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True)
     wall = time.perf_counter() - t0
+    # PySPH reports the time loop alone ("Run took: X secs"), setup and compile excluded
+    m = re.search(r"Run took:\s*([0-9.eE+-]+)", done.stdout + done.stderr)
+    if m:
+        wall = float(m.group(1))
     fronts = []
     steps = 0
     n = 0
-    for f in sorted(glob.glob(str(out / "*.npz")), key=os.path.getmtime):
+    for f in sorted(glob.glob(str(out / "dam_break_2d_*.npz")),
+                    key=lambda f: int(f.rsplit("_", 1)[1].split(".")[0])):
         data = load(f)
         fluid = data["arrays"]["fluid"]
         t = float(data["solver_data"]["t"])
         steps = max(steps, int(data["solver_data"]["count"]))
-        n = fluid.get_number_of_particles() + data["arrays"]["boundary"]\
-            .get_number_of_particles()
+        n = sum(a.get_number_of_particles() for a in data["arrays"].values())
         fronts.append((t, _front(fluid.x, dx)))
     return {"wall_s": wall, "particles": n, "steps": steps, "force_evaluations": steps,
             "particle_evals_per_s": n * steps / wall, "fronts": fronts}

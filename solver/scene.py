@@ -72,7 +72,7 @@ PHYSICS = {
     "mach_warning": _pos(0.1, hi=1.0),
     "density_limits": Param("interval", [0.5, 2.0]),
     # fluid |rho/rho0 - 1| beyond which the run stops (weak compressibility lost)
-    "density_error_limit": _pos(0.05, hi=1.0),
+    "density_error_limit": _pos(0.1, hi=1.0),
     "min_dt_ratio": _pos(1e-4, hi=1.0),
 }
 

@@ -141,7 +141,8 @@ class Simulation:
     def run(self, t_end, output_interval, on_output=None, progress=True):
         """Run to t_end, calling on_output(self) at t = 0 and every output_interval."""
         n_out = int(round(t_end / output_interval))
-        instants = [k * output_interval for k in range(n_out + 1)]
+        # rounded so that output times are the decimal instants users select by (1.2, ...)
+        instants = [round(k * output_interval, 10) for k in range(n_out + 1)]
         if instants[-1] < t_end - 1e-12:
             instants.append(t_end)
         start = wallclock.perf_counter()

@@ -25,8 +25,7 @@ rule ladder_run:
 rule knob_run:
     """One setting of the time-step safety factor (CFL x 100) and sound-speed factor."""
     output:
-        run="results/convergence/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}/run.nc",
-        resolved="results/convergence/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}/scene.resolved.yaml",
+        "results/convergence/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}/summary.json",
     params:
         scene=config["scene"],
         dp=lambda w: int(w.dp_um) / 1e6,
@@ -44,14 +43,14 @@ rule knob_run:
     benchmark:
         "results/benchmarks/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}.tsv"
     script:
-        "../scripts/simulate.py"
+        "../scripts/knob.py"
 
 
 rule convergence_tables:
     """Ladder table, observed order and GCI, knob table, cost-against-error figure."""
     input:
         ladder=[f"results/convergence/ladder/{c}_dp{d}/run.nc" for c, d in ladder_runs()],
-        knobs=[f"results/convergence/knobs/{c}_dp{d}_cfl{f}_cs{s}/run.nc"
+        knobs=[f"results/convergence/knobs/{c}_dp{d}_cfl{f}_cs{s}/summary.json"
                for c, d, f, s in knob_runs()],
     output:
         netcdf="results/convergence.nc",

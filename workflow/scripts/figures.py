@@ -8,12 +8,11 @@ from solver.database import open_study
 from solver.plots import fig5_6, fig7, fig8, fig9
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as log:
-    sys.stderr = log
-    best = json.loads(Path(sm.input.optimum).read_text())
-    with open_study(sm.input.study) as ds:
-        pattern = str(Path(sm.output.snapshots[0]).parent / "fig5_6_snapshots_L{L}.png")
-        fig5_6(ds, sm.params.snapshot_times, pattern)
-        fig7(ds, sm.params.profile_time, sm.output.profiles)
-        fig8(ds, best, sm.output.vs_height)
-        fig9(ds, best, sm.output.vs_length)
+sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
+best = json.loads(Path(sm.input.optimum).read_text())
+with open_study(sm.input.study) as ds:
+    pattern = str(Path(sm.output.snapshots[0]).parent / "fig5_6_snapshots_L{L}.png")
+    fig5_6(ds, sm.params.snapshot_times, pattern)
+    fig7(ds, sm.params.profile_time, sm.output.profiles)
+    fig8(ds, best, sm.output.vs_height)
+    fig9(ds, best, sm.output.vs_length)

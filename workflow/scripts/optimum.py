@@ -6,10 +6,9 @@ import sys
 from solver.database import open_study, optimum
 
 sm = snakemake  # noqa: F821
-with open(sm.log[0], "w") as log:
-    sys.stderr = log
-    with open_study(sm.input.study) as ds:
-        best = optimum(ds)
-    with open(sm.output[0], "w") as f:
-        json.dump(best, f, indent=2)
-    print(json.dumps(best), file=log)
+sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
+with open_study(sm.input.study) as ds:
+    best = optimum(ds)
+with open(sm.output[0], "w") as f:
+    json.dump(best, f, indent=2)
+print(json.dumps(best), file=log)

@@ -7,9 +7,9 @@ import numba
 
 from solver.cli import execute_run
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    sys.stderr = log
-    numba.set_num_threads(snakemake.threads)  # noqa: F821  (Snakemake sets no NUMBA env)
-    p = snakemake.params  # noqa: F821
-    execute_run(p.scene, Path(snakemake.output.run).parent, p.overrides,  # noqa: F821
-                dp=p.dp, t_end=p.t_end, progress=True)
+sm = snakemake  # noqa: F821
+sys.stderr = open(sm.log[0], "w")  # noqa: SIM115  (kept open for a traceback at exit)
+numba.set_num_threads(sm.threads)  # Snakemake sets no NUMBA_NUM_THREADS
+p = sm.params
+execute_run(p.scene, Path(sm.output.run).parent, p.overrides, dp=p.dp, t_end=p.t_end,
+            progress=True)
