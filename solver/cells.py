@@ -55,6 +55,28 @@ def cell_of(xa, za, grid):
 
 
 @njit(cache=True)
+def cell_run(cell_start, grid, cx, cz, s):
+    """Index run [j0, j1) of segment s of cell row cz around column cx: the three cells
+    cx-1..cx+1 as one run (s = 0 only), or, with periodic x, cell cx-1+s wrapped."""
+    if grid.periodic:
+        c = cz * grid.ncx + (cx - 1 + s) % grid.ncx
+        return cell_start[c], cell_start[c + 1]
+    return (cell_start[cz * grid.ncx + max(cx - 1, 0)],
+            cell_start[cz * grid.ncx + min(cx + 1, grid.ncx - 1) + 1])
+
+
+@njit(cache=True)
+def min_image(dx, grid):
+    """x-separation by the minimum-image convention when x is periodic."""
+    if grid.periodic:
+        if dx > 0.5 * grid.period:
+            return dx - grid.period
+        if dx < -0.5 * grid.period:
+            return dx + grid.period
+    return dx
+
+
+@njit(cache=True)
 def counting_sort(x, z, grid):
     """Return (order, cell_start): particles sorted by cell index (stable)."""
     n = x.shape[0]
@@ -98,24 +120,12 @@ def _count_neighbours(x, z, cell_start, grid, radius, out_pairs):
         for cz in range(cza - 1, cza + 2):
             if cz < 0 or cz >= grid.ncz:
                 continue
-            nseg = 3 if grid.periodic else 1
-            for s in range(nseg):
-                if grid.periodic:
-                    c = cz * grid.ncx + (cxa - 1 + s) % grid.ncx
-                    j0 = cell_start[c]
-                    j1 = cell_start[c + 1]
-                else:
-                    j0 = cell_start[cz * grid.ncx + max(cxa - 1, 0)]
-                    j1 = cell_start[cz * grid.ncx + min(cxa + 1, grid.ncx - 1) + 1]
+            for s in range(3 if grid.periodic else 1):
+                j0, j1 = cell_run(cell_start, grid, cxa, cz, s)
                 for b in range(j0, j1):
                     if b == a:
                         continue
-                    dx = x[a] - x[b]
-                    if grid.periodic:
-                        if dx > 0.5 * grid.period:
-                            dx -= grid.period
-                        elif dx < -0.5 * grid.period:
-                            dx += grid.period
+                    dx = min_image(x[a] - x[b], grid)
                     dz = z[a] - z[b]
                     if dx * dx + dz * dz < r2max:
                         out_pairs[k, 0] = a

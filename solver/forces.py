@@ -16,6 +16,9 @@ A wall velocity of zero alone would let the fluid slip (a Poiseuille profile 14 
 at D = 20 dp). The ghost velocity is gathered by the wall particles in the same loop
 and used one evaluation later (double-buffered: no array is read and written in one
 parallel loop).
+
+The loop is compiled with fastmath (28 % faster at dp = 0.005): it checks nothing for
+NaN itself; the state guard (integrator.check_state, compiled without fastmath) does.
 The regulariser eta^2 of the viscous term defaults to 0 (physics.viscous_eta2_factor):
 for the Wendland kernel r.gradW/r^2 = (1/r) dW/dr is finite at r = 0, so eta only
 biases the operator; with eta^2 = 0.01 h^2 the discrete Laplacian of a parabola on the
@@ -28,7 +31,7 @@ from typing import NamedTuple
 
 from numba import njit, prange
 
-from .cells import cell_of
+from .cells import cell_of, cell_run, min_image
 
 
 class ForceParams(NamedTuple):
@@ -64,7 +67,7 @@ def hydrostatic_density_difference(dz, rho0, gamma, g_abs, c0):
     return rho0 * s * ig * (1.0 + s * (ig - 1.0) * (0.5 + s * (ig - 2.0) / 6.0))
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, fastmath=True)
 def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
              tau_xx, tau_xz, tau_zz, rho0_phase,
              ghost_vx, ghost_vz, cell_start, grid, prm,
@@ -113,25 +116,13 @@ def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
         for cz in range(cza - 1, cza + 2):
             if cz < 0 or cz >= grid.ncz:
                 continue
-            nseg = 3 if grid.periodic else 1
-            for s in range(nseg):
-                if grid.periodic:
-                    c = cz * grid.ncx + (cxa - 1 + s) % grid.ncx
-                    j0 = cell_start[c]
-                    j1 = cell_start[c + 1]
-                else:
-                    j0 = cell_start[cz * grid.ncx + max(cxa - 1, 0)]
-                    j1 = cell_start[cz * grid.ncx + min(cxa + 1, grid.ncx - 1) + 1]
+            for s in range(3 if grid.periodic else 1):
+                j0, j1 = cell_run(cell_start, grid, cxa, cz, s)
                 for b in range(j0, j1):
                     fluid_b = is_fluid[b]
                     if not (fluid_a or fluid_b):
                         continue  # boundary-boundary pairs do nothing
-                    dx = xa - x[b]
-                    if grid.periodic:
-                        if dx > 0.5 * grid.period:
-                            dx -= grid.period
-                        elif dx < -0.5 * grid.period:
-                            dx += grid.period
+                    dx = min_image(xa - x[b], grid)
                     dz = za - z[b]
                     r2 = dx * dx + dz * dz
                     if r2 >= prm.support2 or b == a:
