@@ -20,7 +20,7 @@ resources:
 # ladder uses 6.25 mm; levels with a barrier under two particles are skipped.
 convergence:
   cases: [[500, 25], [500, 0]]        # [apron length, barrier height] in mm
-  dp_um: [20000, 12500, 10000, 6250]   # add 5000 (the paper dp) where ~35 min more are affordable
+  dp_um: [20000, 12500, 10000, 6250, 5000]   # 5 mm: ~12 min a case on 2 threads
   profile_time: 1.8
   knobs:
     case: [500, 25]
