@@ -100,6 +100,7 @@ class Recorder:
             self.bed_fraction = sim.model.rheology.bed_fraction
             self.susp_fraction = sim.model.rheology.suspension_fraction
             self.bed_initial = None
+            self.deep_initial = None  # pid -> start position of the lower half of the bed
         else:
             self.on_bed = None
 
@@ -138,6 +139,7 @@ class Recorder:
         sed = p.is_fluid & (p.phase == SEDIMENT)
         self._add(s, "sediment_mass", float(np.sort(p.mass[sed]).sum()))
         self._add(s, "n_suspended", int(np.sum(p.cv[sed] < self.susp_fraction)))
+        self._add(s, "n_held", int(np.sum(p.frozen[sed])))
         if self.on_bed is None:
             return
         bed = sed & (p.cv >= self.bed_fraction)
@@ -145,6 +147,8 @@ class Recorder:
         zb = np.where(self.on_bed, zb, np.nan)
         if self.bed_initial is None:
             self.bed_initial = zb
+            self._mark_deep_bed(p, sed)
+        self._add(s, "deep_bed_displacement", self._deep_bed_displacement(p))
         scour = self.bed_initial - zb
         self._add(self.profiles, "bed_elevation", zb)
         self._add(self.profiles, "scour_depth", scour)
@@ -154,3 +158,21 @@ class Recorder:
         self._add(s, "max_scour_x", float(self.x[k]))
         self._add(s, "eroded_area", float(np.nansum(np.clip(scour, 0.0, None)) * self.dp))
         self._add(s, "deposited_area", float(np.nansum(np.clip(-scour, 0.0, None)) * self.dp))
+
+    def _mark_deep_bed(self, p, sed):
+        """Remember the sediment particles of the lower half of the initial bed: they lie
+        far below any surface erosion, so their motion measures creep of the unyielded
+        bed (the regularised rheology lets it flow at a rate ~ stress / mu0)."""
+        top = p.z[sed].max() if sed.any() else self.bed_floor
+        deep = sed & (p.z < self.bed_floor + 0.5 * (top - self.bed_floor))
+        self.deep_initial = (p.pid[deep].copy(), p.x[deep].copy(), p.z[deep].copy())
+
+    def _deep_bed_displacement(self, p):
+        """Median distance the lower half of the initial bed has moved (m)."""
+        pid, x0, z0 = self.deep_initial
+        if pid.size == 0:
+            return 0.0
+        where = np.empty(p.n, dtype=np.int64)
+        where[p.pid] = np.arange(p.n)
+        k = where[pid]
+        return float(np.median(np.hypot(p.x[k] - x0, p.z[k] - z0)))

@@ -4,7 +4,8 @@ Predictor (half step):  u' = u + dt/2 a(n),  r' = r + dt/2 u,  rho' = rho + dt/2
 Corrector:  u(n+1) = u + dt a',  r(n+1) = r + dt (u + u(n+1))/2,
             rho(n+1) = rho (2 - eps)/(2 + eps), eps = -drho'/rho' dt.
 Boundary particles keep position and zero velocity; their density evolves by (S3)
-and is clamped at rho0 (no suction on walls).
+and is clamped at rho0 (no suction on walls). Held (rigid unyielded) sediment keeps its
+start-of-step position with zero velocity; its density evolves unclamped.
 """
 
 import math
@@ -16,7 +17,7 @@ from .eos import pressure
 
 
 @njit(parallel=True, cache=True)
-def predictor(x, z, vx, vz, rho, press, is_fluid, phase, drho, ax, az,
+def predictor(x, z, vx, vz, rho, press, is_fluid, frozen, phase, drho, ax, az,
               x_n, z_n, vx_n, vz_n, rho_n, rho0_phase, b_phase, gamma, dt,
               periodic, x_lo, period):
     half = 0.5 * dt
@@ -28,7 +29,10 @@ def predictor(x, z, vx, vz, rho, press, is_fluid, phase, drho, ax, az,
         rho_n[a] = rho[a]
         k = phase[a]
         r = rho[a] + half * drho[a]
-        if is_fluid[a]:
+        if frozen[a]:
+            vx[a] = 0.0
+            vz[a] = 0.0
+        elif is_fluid[a]:
             x[a] = x[a] + half * vx[a]
             z[a] = z[a] + half * vz[a]
             if periodic:
@@ -42,14 +46,19 @@ def predictor(x, z, vx, vz, rho, press, is_fluid, phase, drho, ax, az,
 
 
 @njit(parallel=True, cache=True)
-def corrector(x, z, vx, vz, rho, press, is_fluid, phase, drho, ax, az,
+def corrector(x, z, vx, vz, rho, press, is_fluid, frozen, phase, drho, ax, az,
               x_n, z_n, vx_n, vz_n, rho_n, rho0_phase, b_phase, gamma, dt,
               periodic, x_lo, period):
     for a in prange(x.shape[0]):
         k = phase[a]
         eps = -drho[a] / rho[a] * dt
         r = rho_n[a] * (2.0 - eps) / (2.0 + eps)
-        if is_fluid[a]:
+        if frozen[a]:
+            x[a] = x_n[a]
+            z[a] = z_n[a]
+            vx[a] = 0.0
+            vz[a] = 0.0
+        elif is_fluid[a]:
             ux = vx_n[a] + dt * ax[a]
             uz = vz_n[a] + dt * az[a]
             x[a] = x_n[a] + 0.5 * dt * (ux + vx_n[a])
@@ -65,13 +74,14 @@ def corrector(x, z, vx, vz, rho, press, is_fluid, phase, drho, ax, az,
 
 
 @njit(cache=True)
-def time_step_limits(ax, az, visc_signal, mu, nu_t, rho, is_fluid, h, c0):
-    """(dt_f, dt_cv, dt_nu) of PHYSICS.md section 7, before the CFL factor."""
+def time_step_limits(ax, az, visc_signal, mu, nu_t, rho, is_fluid, frozen, h, c0):
+    """(dt_f, dt_cv, dt_nu) of PHYSICS.md section 7, before the CFL factor, over the
+    particles that move (held sediment integrates no force)."""
     amax = 0.0
     smax = 0.0
     numax = 0.0
     for a in range(ax.shape[0]):
-        if not is_fluid[a]:
+        if not is_fluid[a] or frozen[a]:
             continue
         amax = max(amax, ax[a] * ax[a] + az[a] * az[a])
         smax = max(smax, visc_signal[a])

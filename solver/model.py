@@ -77,7 +77,8 @@ def build_model(values) -> Model:
         rheology = RheologyParams(
             alpha_phi=alpha_phi, kappa_c=kappa_c, mu_bingham=mu_b, mu0=mu0, mu_water=mu_w,
             suspension_fraction=sed["suspension_fraction"], bed_fraction=sed["bed_fraction"],
-            rho_water=rho_w, rho_sediment=rho_s, g_abs=abs(g), saturated=has_water(values))
+            rho_water=rho_w, rho_sediment=rho_s, g_abs=abs(g), saturated=has_water(values),
+            rigid_unyielded=sed["unyielded"] == "rigid")
     diffusion = ph["density_diffusion"]
     delta_coef = 0.0 if diffusion == "none" else 2.0 * ph["delta"] * h * c0
     fp = ForceParams(

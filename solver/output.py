@@ -32,6 +32,9 @@ VARIABLES = {
     "eroded_area": ("m2", "eroded area per unit width (integral of positive scour)"),
     "deposited_area": ("m2", "deposited area per unit width (integral of negative scour)"),
     "n_suspended": ("1", "sediment particles in suspension (c_v below the suspension fraction)"),
+    "n_held": ("1", "sediment particles held rigid as unyielded (sediment.unyielded = rigid)"),
+    "deep_bed_displacement": ("m", "median displacement of the lower half of the initial "
+                              "bed: creep of unyielded sediment"),
     "step_count": ("1", "time steps taken so far"),
     "n_outside": ("1", "fluid particles outside the tank or inside a solid (must be 0)"),
 }

@@ -7,7 +7,7 @@ from .eos import density
 # arrays that carry state from step to step (permuted on every reorder)
 PERSISTENT_FLOAT = ("x", "z", "vx", "vz", "rho", "press", "mass", "mu",
                     "tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz")
-PERSISTENT_OTHER = ("phase", "is_fluid", "pid")
+PERSISTENT_OTHER = ("phase", "is_fluid", "pid", "frozen")
 # per-evaluation results and the start-of-step copies of the Symplectic scheme
 WORK = ("ghost_vx_out", "ghost_vz_out", "cv", "p_eff", "gamma_dot", "drho", "ax", "az",
         "gxx", "gxz", "gzx", "gzz", "visc_signal", "x_n", "z_n", "vx_n", "vz_n", "rho_n")
@@ -26,6 +26,7 @@ class Particles:
         self.phase = geometry.phase.astype(np.int32)
         self.is_fluid = geometry.is_fluid.astype(np.bool_)
         self.pid = np.arange(n, dtype=np.int64)
+        self.frozen = np.zeros(n, dtype=np.bool_)  # rigid unyielded sediment (held still)
         rho0 = model.rho0[self.phase]
         b = model.b[self.phase]
         self.rho = density(geometry.pressure, rho0, b, model.gamma)

@@ -10,6 +10,25 @@ extrapolated from the top bed particle of the column: p_s = p_top - rho_sat g dp
 In a still saturated bed this gives p' = (rho_sat - rho_w) g (z_s - z): the skeleton
 carries the buoyant weight, whatever depth of water lies above (test_sediment.py checks
 both). Without water in the scene (dry granular material) p' = max(p, 0).
+
+Unyielded material (sediment.unyielded). `viscous` (default, PHYSICS.md S8): it is a fluid
+of viscosity ~mu0 and creeps at a rate ~ stress / mu0 (with mu0 = 1000 mu_B a submerged
+slope gentler than phi creeps ~1.7 dp/s at dp = 0.01 and a 0.10 m bed squeezed by the
+surge flows as a whole). `rigid`: the mu0 -> infinity limit of the plateau; a sediment
+particle is held still (velocity zero, position fixed; its density and pressure still
+evolve) unless it has yielded by one of two tests:
+  1. the Cross model says it flows: K gdot >= 1 with K = mu0 / tau_y (the transition of
+     S8, where mu_eff = mu0 / 2): it is sheared by moving neighbours (water or sediment);
+  2. the bed surface of its column is steeper than the material can stand: in the
+     infinite-slope (lubrication) limit the shear on a horizontal plane at depth d below
+     a surface of slope s is rho' g d |s| against tau_y = 3 alpha_phi rho' g d + kappa_c,
+     so it fails where rho' g d (|s| - 3 alpha_phi) > kappa_c (|s| > 0.49 for phi = 31
+     deg, c = 0); rho' = rho_sat - rho_w (rho_sat when dry). Only material above the
+     lowest surface within +-3 columns (less one dp) can fail this way: a steep face
+     fails from its surface, not down to the floor under it.
+A held particle still gets gdot from its neighbours, so erosion starts where the flow
+shears the bed, and a failing face lets go layer by layer; moving particles keep the
+Bingham-Cross viscosity of S8.
 """
 
 import math
@@ -31,6 +50,7 @@ class RheologyParams(NamedTuple):
     rho_sediment: float
     g_abs: float
     saturated: bool  # False: dry granular material, p' = p
+    rigid_unyielded: bool  # sediment.unyielded = rigid (module docstring)
 
 
 def drucker_prager(phi_deg, cohesion):
@@ -71,19 +91,27 @@ def vand_viscosity(cv, mu_water):
 
 
 @njit(cache=True)
-def effective_pressure(x, z, press, phase, is_fluid, cv, sed_phase, x_lo, dp, ncol, rp, p_eff):
+def column_tops(x, z, phase, is_fluid, cv, sed_phase, x_lo, dp, bed_fraction, top):
+    """Index of the highest bed particle (c_v >= bed_fraction) of every dp-wide column,
+    -1 where a column has none."""
+    ncol = top.shape[0]
+    top[:] = -1
+    for a in range(x.shape[0]):
+        if is_fluid[a] and phase[a] == sed_phase and cv[a] >= bed_fraction:
+            c = min(max(int((x[a] - x_lo) / dp), 0), ncol - 1)
+            if top[c] < 0 or z[a] > z[top[c]]:
+                top[c] = a
+
+
+@njit(cache=True)
+def effective_pressure(x, z, press, phase, is_fluid, sed_phase, x_lo, dp, top, rp, p_eff):
     """p' of every sediment particle by the column method of the module docstring."""
     n = x.shape[0]
+    ncol = top.shape[0]
     if not rp.saturated:
         for a in range(n):
             p_eff[a] = max(press[a], 0.0) if (is_fluid[a] and phase[a] == sed_phase) else 0.0
         return
-    top = np.full(ncol, -1, np.int64)
-    for a in range(n):
-        if is_fluid[a] and phase[a] == sed_phase and cv[a] >= rp.bed_fraction:
-            c = min(max(int((x[a] - x_lo) / dp), 0), ncol - 1)
-            if top[c] < 0 or z[a] > z[top[c]]:
-                top[c] = a
     for a in range(n):
         if not (is_fluid[a] and phase[a] == sed_phase):
             p_eff[a] = 0.0
@@ -97,6 +125,63 @@ def effective_pressure(x, z, press, phase, is_fluid, cv, sed_phase, x_lo, dp, nc
         p_s = press[t] - rp.rho_sediment * rp.g_abs * 0.5 * dp
         p_w = p_s + rp.rho_water * rp.g_abs * (z_s - z[a])
         p_eff[a] = max(press[a] - p_w, 0.0)
+
+
+@njit(cache=True)
+def surface_slopes(z, top, dp, slope, window_min, reach=3):
+    """Bed-surface slope of every column, a least-squares line through the tops of the
+    bed columns within +-reach (a two-point difference on the lattice staircase is off by
+    up to dp / (2 reach dp)), and the lowest surface in that window; NaN without bed."""
+    ncol = top.shape[0]
+    for c in range(ncol):
+        slope[c] = np.nan
+        window_min[c] = np.nan
+        if top[c] < 0:
+            continue
+        sx = 0.0
+        sz = 0.0
+        sxx = 0.0
+        sxz = 0.0
+        m = 0
+        low = z[top[c]]
+        for k in range(max(c - reach, 0), min(c + reach + 1, ncol)):
+            if top[k] < 0:
+                continue
+            xk = (k - c) * dp
+            zk = z[top[k]]
+            sx += xk
+            sz += zk
+            sxx += xk * xk
+            sxz += xk * zk
+            m += 1
+            low = min(low, zk)
+        den = m * sxx - sx * sx
+        slope[c] = (m * sxz - sx * sz) / den if m > 1 and den > 0.0 else 0.0
+        window_min[c] = low + 0.5 * dp
+
+
+@njit(cache=True)
+def hold_unyielded(x, z, phase, is_fluid, cv, gamma_dot, p_eff, sed_phase, x_lo, dp, top,
+                   rp, slope, window_min, frozen):
+    """Rigid unyielded sediment (module docstring): frozen[a] is True where sediment
+    particle a has not yielded by either test and is held still."""
+    surface_slopes(z, top, dp, slope, window_min)
+    ncol = top.shape[0]
+    rho_buoyant = rp.rho_sediment - (rp.rho_water if rp.saturated else 0.0)
+    for a in range(x.shape[0]):
+        frozen[a] = False
+        if not (is_fluid[a] and phase[a] == sed_phase) or cv[a] < rp.suspension_fraction:
+            continue
+        tau_y = yield_stress(p_eff[a], rp.alpha_phi, rp.kappa_c)
+        if tau_y <= 0.0 or rp.mu0 * gamma_dot[a] >= tau_y:
+            continue  # no strength, or the Cross model says it flows (K gdot >= 1)
+        c = min(max(int((x[a] - x_lo) / dp), 0), ncol - 1)
+        if top[c] >= 0 and z[a] > window_min[c] - dp:
+            depth = z[top[c]] + 0.5 * dp - z[a]
+            drive = rho_buoyant * rp.g_abs * depth
+            if drive * (abs(slope[c]) - 3.0 * rp.alpha_phi) > rp.kappa_c:
+                continue  # the face is steeper than the material stands
+        frozen[a] = True
 
 
 @njit(parallel=True, cache=True)

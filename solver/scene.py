@@ -99,6 +99,9 @@ SCHEMA = {
         "mu0_factor": Param("float", 1000.0, lo=1.0, hi=1e6, lo_closed=True),
         "suspension_fraction": Param("float", 0.3, lo=0.0, hi=1.0),
         "bed_fraction": Param("float", 0.5, lo=0.0, hi=1.0),
+        # unyielded material: the Cross plateau mu0 (viscous, PHYSICS.md S8) or held
+        # rigid until it yields (rigid: see solver/rheology.py)
+        "unyielded": Param("choice", "viscous", choices=("viscous", "rigid")),
     },
     "bed": {"grid": Param("interval", None, optional=True)},
 }

@@ -14,7 +14,7 @@ from .geometry import SEDIMENT, WATER, build
 from .integrator import check_state, corrector, predictor, time_step_limits
 from .model import build_model
 from .particles import Particles
-from .rheology import effective_pressure, sediment_viscosity
+from .rheology import column_tops, effective_pressure, hold_unyielded, sediment_viscosity
 
 CRITERIA = ("force", "acoustic", "viscous")
 
@@ -31,6 +31,9 @@ class Simulation:
         self.period = tank["length"] if self.periodic else 0.0
         self.column_x0 = 0.0  # dp-wide columns of the effective-pressure estimate
         self.n_columns = int(round(tank["length"] / self.model.dp)) + 1
+        self.column_top = np.full(self.n_columns, -1, np.int64)
+        self.column_slope = np.zeros(self.n_columns)
+        self.column_low = np.zeros(self.n_columns)
         self.t = 0.0
         self.steps = 0
         self.force_evaluations = 0
@@ -61,11 +64,18 @@ class Simulation:
         if m.sps:
             sps_stress(p.gxx, p.gxz, p.gzx, p.gzz, p.rho, p.is_fluid, p.phase, WATER,
                        m.sps_cs_delta2, m.sps_ci_delta2, p.tau_xx, p.tau_xz, p.tau_zz, p.nu_t)
-        if m.rheology is not None:  # scenes without sediment evaluate no rheology
-            effective_pressure(p.x, p.z, p.press, p.phase, p.is_fluid, p.cv, SEDIMENT,
-                               self.column_x0, m.dp, self.n_columns, m.rheology, p.p_eff)
+        rp = m.rheology
+        if rp is not None:  # scenes without sediment evaluate no rheology
+            column_tops(p.x, p.z, p.phase, p.is_fluid, p.cv, SEDIMENT, self.column_x0, m.dp,
+                        rp.bed_fraction, self.column_top)
+            effective_pressure(p.x, p.z, p.press, p.phase, p.is_fluid, SEDIMENT,
+                               self.column_x0, m.dp, self.column_top, rp, p.p_eff)
             sediment_viscosity(p.gxx, p.gxz, p.gzx, p.gzz, p.cv, p.p_eff, p.phase,
-                               p.is_fluid, SEDIMENT, m.rheology, p.mu, p.gamma_dot)
+                               p.is_fluid, SEDIMENT, rp, p.mu, p.gamma_dot)
+            if rp.rigid_unyielded:
+                hold_unyielded(p.x, p.z, p.phase, p.is_fluid, p.cv, p.gamma_dot, p.p_eff,
+                               SEDIMENT, self.column_x0, m.dp, self.column_top, rp,
+                               self.column_slope, self.column_low, p.frozen)
         self.force_evaluations += 1
 
     def prime(self):
@@ -78,7 +88,7 @@ class Simulation:
     def stable_dt(self):
         p, m = self.p, self.model
         limits = time_step_limits(p.ax, p.az, p.visc_signal, p.mu, p.nu_t, p.rho,
-                                  p.is_fluid, m.h, m.c0)
+                                  p.is_fluid, p.frozen, m.h, m.c0)
         k = int(np.argmin(limits))
         return m.cfl * limits[k], CRITERIA[k]
 
@@ -99,8 +109,8 @@ class Simulation:
         self.dt_min = min(self.dt_min, dt)
         self.dt_max = max(self.dt_max, dt)
         dt = min(dt, dt_cap)
-        args = (p.x, p.z, p.vx, p.vz, p.rho, p.press, p.is_fluid, p.phase, p.drho, p.ax, p.az,
-                p.x_n, p.z_n, p.vx_n, p.vz_n, p.rho_n, m.rho0, m.b, m.gamma, dt,
+        args = (p.x, p.z, p.vx, p.vz, p.rho, p.press, p.is_fluid, p.frozen, p.phase, p.drho,
+                p.ax, p.az, p.x_n, p.z_n, p.vx_n, p.vz_n, p.rho_n, m.rho0, m.b, m.gamma, dt,
                 self.periodic, 0.0, self.period)
         predictor(*args)
         self.evaluate()

@@ -15,7 +15,7 @@ from .output import VARIABLES, git_commit
 PROFILE_VARS = ("bed_elevation", "scour_depth", "free_surface_elevation")
 SERIES_VARS = ("max_scour_depth", "max_scour_x", "eroded_area", "deposited_area",
                "front_position", "water_mass", "sediment_mass", "max_density_error",
-               "kinetic_energy", "n_suspended")
+               "kinetic_energy", "n_suspended", "deep_bed_displacement")
 GEOMETRY_ATTRS = ("dam.x", "floor.level", "barrier.length", "tank.length", "column.height")
 RUN_ATTRS = ("dp", "n_particles", "n_steps", "wall_time_s", "c0", "max_mach")
 

@@ -8,8 +8,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solver.rheology import (
+    RheologyParams,
+    column_tops,
     cross_viscosity,
     drucker_prager,
+    hold_unyielded,
     shear_rate,
     vand_viscosity,
     yield_stress,
@@ -83,3 +86,62 @@ def test_sph_shear_rate_of_a_linear_velocity_field():
     interior = p.is_fluid & (p.z > 3 * sim.model.h) & (p.z < 0.1 - 3 * sim.model.h)
     assert np.all(np.abs(p.gamma_dot[interior] / a - 1.0) < 0.01)
     assert np.all(np.abs(p.cv[interior] - 1.0) < 1e-12)  # all-sediment neighbourhood
+
+
+def _uniform_slope(tan_beta, dp=0.01, depth=0.1, length=0.6):
+    """A lattice of saturated sediment under a plane surface z = depth - tan_beta x (x > 0
+    keeps at least 2 dp of bed), at rest, with the geostatic effective pressure."""
+    rp = RheologyParams(alpha_phi=drucker_prager(31.0, 0.0)[0], kappa_c=0.0, mu_bingham=MU_B,
+                        mu0=MU0, mu_water=1e-3, suspension_fraction=0.3, bed_fraction=0.5,
+                        rho_water=1000.0, rho_sediment=1324.0, g_abs=9.81, saturated=True,
+                        rigid_unyielded=True)
+    xs, zs = np.meshgrid((np.arange(int(length / dp)) + 0.5) * dp,
+                         (np.arange(int(2 * depth / dp)) + 0.5) * dp)
+    surface = np.maximum(depth + 0.3 - tan_beta * xs, 2 * dp)
+    keep = zs < surface
+    x, z = xs[keep], zs[keep]
+    n = len(x)
+    phase = np.ones(n, np.int32)
+    fluid = np.ones(n, np.bool_)
+    cv = np.ones(n)
+    top = np.full(int(length / dp) + 1, -1, np.int64)
+    column_tops(x, z, phase, fluid, cv, 1, 0.0, dp, 0.5, top)
+    z_s = z[top[np.minimum((x / dp).astype(int), len(top) - 1)]] + 0.5 * dp
+    p_eff = (1324.0 - 1000.0) * 9.81 * (z_s - z)
+    frozen = np.zeros(n, np.bool_)
+    hold_unyielded(x, z, phase, fluid, cv, np.zeros(n), p_eff, 1, 0.0, dp, top, rp,
+                   np.zeros(len(top)), np.zeros(len(top)), frozen)
+    face = (z_s > 3 * dp) & (x > 3 * dp) & (x < length - 3 * dp)  # away from the ends
+    return frozen, face, rp
+
+
+@pytest.mark.parametrize("tan_beta, fails", [(0.30, False), (0.40, False), (0.56, True),
+                                             (1.0, True)])
+def test_rigid_bed_fails_at_the_infinite_slope_angle(tan_beta, fails):
+    """sediment.unyielded = rigid: material at rest is held unless its surface is steeper
+    than the infinite-slope limit tan(beta) = 3 alpha_phi (0.494 for phi = 31 deg); the
+    least-squares surface slope over 7 lattice columns resolves it to about +-0.06."""
+    frozen, face, rp = _uniform_slope(tan_beta)
+    assert 3 * rp.alpha_phi == pytest.approx(0.494, abs=1e-3)
+    released = ~frozen[face]
+    if fails:
+        assert released.any()
+    else:
+        assert not released.any()
+
+
+def test_rigid_bed_releases_what_the_cross_model_says_flows():
+    """A held particle lets go once K gdot >= 1 (K = mu0 / tau_y), and not before."""
+    frozen, face, rp = _uniform_slope(0.0)
+    assert frozen.all()
+    x = np.array([0.005])
+    z = np.array([0.005])
+    one = np.ones(1)
+    top = np.zeros(1, np.int64)
+    tau_y = 3 * rp.alpha_phi * 100.0
+    for gdot, held in ((0.9 * tau_y / MU0, True), (1.1 * tau_y / MU0, False)):
+        out = np.zeros(1, np.bool_)
+        hold_unyielded(x, z, np.ones(1, np.int32), np.ones(1, np.bool_), one,
+                       np.array([gdot]), np.array([100.0]), 1, 0.0, 0.01, top, rp,
+                       np.zeros(1), np.zeros(1), out)
+        assert out[0] == held

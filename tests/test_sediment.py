@@ -78,6 +78,19 @@ def test_settled_bed_stays_and_carries_buoyant_weight(water_depth):
     assert np.all(mass == mass[0])
     assert series(rec, "n_suspended").max() == 0
     assert np.nanmax(np.abs(np.asarray(rec.profiles["scour_depth"]))) < 0.25 * dp
+    assert series(rec, "deep_bed_displacement").max() < 0.05 * dp  # no creep when still
+
+
+def test_rigid_unyielded_settled_bed_is_held_and_carries_buoyant_weight():
+    """sediment.unyielded = rigid: nothing in a still bed yields (every sediment particle
+    held throughout), and p' is the buoyant weight within 10 % below the top two layers."""
+    sim, rec, _ = run_scene("settled_bed", ["sediment.unyielded=rigid"])
+    s = sediment(sim.p)
+    assert np.all(series(rec, "n_held") == s.sum())
+    z_top = sim.scene.get("sediment_layer.thickness")
+    expected = (sim.model.rho0[SEDIMENT] - 1000.0) * 9.81 * (z_top - sim.p.z[s])
+    deep = (z_top - sim.p.z[s]) > 2 * sim.model.dp
+    assert np.abs(sim.p.p_eff[s][deep] / expected[deep] - 1.0).max() < 0.10
 
 
 def test_dry_bed_effective_pressure_is_total_pressure():
@@ -93,33 +106,84 @@ def test_dry_bed_effective_pressure_is_total_pressure():
     assert sim.model.rho0[SEDIMENT] == pytest.approx(0.6 * 1540.0)  # dry bulk density
 
 
-def test_submerged_slope_gentler_than_friction_angle_stands():
-    """Case 6 (standing half): phi - 10 deg, 1 s: surface moves less than 0.5 dp.
-    The Cross plateau mu0 sets the creep of unyielded material (rate ~ tau/mu0): with
-    the default mu0 = 1000 mu_B the slope creeps about 1.7 dp in 1 s, so this case uses
-    mu0 = 10^4 mu_B (documented in the closing note of issue 3)."""
-    over = ["slope.angle_deg=21", "sediment.mu0_factor=10000"]
-    sim0 = Simulation(load_scene("submerged_slope", over, dp=0.01))
-    top0 = surface_profile(sim0.p, 0.01, 0.6)
+def face_angle(p, dp, height, crest):
+    """Angle (deg) of a line fitted to the sediment surface between 20 % and 80 % of
+    the slope height, right of the crest."""
+    top = surface_profile(p, dp, 0.6)
+    xc = (np.arange(len(top)) + 0.5) * dp
+    face = (top > 0.2 * height) & (top < 0.8 * height) & (xc > crest)
+    assert face.sum() >= 3, "too few columns on the face to fit its angle"
+    return math.degrees(math.atan(-np.polyfit(xc[face], top[face], 1)[0]))
+
+
+def test_submerged_slope_steeper_than_friction_angle_fails_and_flattens():
+    """Case 6 (failing half), default mu0 = 1000 mu_B: at phi + 15 deg the face fails
+    and flattens to the friction angle within 1 s (face angle at 1 s within 5 deg of
+    phi or gentler; measured 31 deg at dp = 0.01 and 26 deg at dp = 0.005)."""
+    phi = 31.0
+    over = [f"slope.angle_deg={phi + 15}"]
     sim, rec, _ = run_scene("submerged_slope", over, dp=0.01)
-    moved = np.abs(surface_profile(sim.p, 0.01, 0.6) - top0).max()
-    assert moved < 0.5 * 0.01
+    height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
+    assert sim.scene.get("sediment.friction_angle_deg") == phi
+    assert face_angle(sim.p, 0.01, height, crest) < phi + 5.0
     mass = series(rec, "sediment_mass")
     assert np.all(mass == mass[0])
 
 
+def _slope_moved(over, dp=0.01):
+    """Largest change of the column-wise sediment surface over the scene's 1 s."""
+    top0 = surface_profile(Simulation(load_scene("submerged_slope", over, dp=dp)).p, dp, 0.6)
+    sim, rec, _ = run_scene("submerged_slope", over, dp=dp)
+    mass = series(rec, "sediment_mass")
+    assert np.all(mass == mass[0])
+    return np.abs(surface_profile(sim.p, dp, 0.6) - top0).max(), sim
+
+
+def test_rigid_unyielded_slope_gentler_than_friction_angle_stands():
+    """Case 6 (standing half) with sediment.unyielded = rigid and the default mu0 =
+    1000 mu_B: phi - 10 deg, 1 s: the surface moves less than 0.5 dp."""
+    moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.unyielded=rigid"])
+    assert moved < 0.5 * 0.01
+
+
+def test_rigid_unyielded_slope_steeper_than_friction_angle_lets_go():
+    """With sediment.unyielded = rigid the phi + 15 deg face is released by the
+    infinite-slope test and flattens by more than 5 deg in 1 s (measured 46 -> 35 deg at
+    dp = 0.01, 37 deg at dp = 0.005: it stalls above phi, see the closing note of issue 3)."""
+    _, sim = _slope_moved(["slope.angle_deg=46", "sediment.unyielded=rigid"])
+    height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
+    assert face_angle(sim.p, 0.01, height, crest) < 46.0 - 5.0
+
+
+def test_rigid_unyielded_bed_does_not_creep_under_the_surge():
+    """sediment.unyielded = rigid, study tank without barrier, dp = 0.02, 2 s: the lower
+    half of the bed moves less than a quarter dp (the viscous default moves it ~40 mm,
+    see test_stability's long run); masses exact; the bed still scours."""
+    sim, rec, _ = run_scene("study_case", ["barrier.height=0", "sediment.unyielded=rigid"],
+                            dp=0.02, t_end=2.0)
+    assert series(rec, "deep_bed_displacement").max() < 0.25 * 0.02
+    assert series(rec, "max_scour_depth").max() > 0.02
+    assert series(rec, "n_held")[0] > 0
+    for key in ("water_mass", "sediment_mass"):
+        m = series(rec, key)
+        assert np.all(m == m[0])
+    assert series(rec, "n_outside").max() == 0
+
+
 @pytest.mark.slow
-def test_submerged_slope_steeper_than_friction_angle_moves_more():
-    """Case 6 (failing half), as far as the model gets: at phi + 15 deg the slope moves
-    several times more than at phi - 10 deg in the same second (same mu0)."""
-    moved = {}
-    for angle in (21, 46):
-        over = [f"slope.angle_deg={angle}", "sediment.mu0_factor=10000"]
-        top0 = surface_profile(Simulation(load_scene("submerged_slope", over, dp=0.01)).p,
-                               0.01, 0.6)
-        sim, _, _ = run_scene("submerged_slope", over, dp=0.01)
-        moved[angle] = np.abs(surface_profile(sim.p, 0.01, 0.6) - top0).max()
-    assert moved[46] > 2.0 * moved[21]
+def test_submerged_slope_gentler_than_friction_angle_stands_with_stiff_plateau():
+    """Case 6 (standing half), viscous unyielded material: the Cross plateau mu0 sets the
+    creep (rate ~ tau / mu0): with mu0 = 10^4 mu_B the slope stands (with the default
+    1000 mu_B it creeps about 1.7 dp in 1 s: the xfail below)."""
+    moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.mu0_factor=10000"])
+    assert moved < 0.5 * 0.01
+
+
+@pytest.mark.xfail(strict=True, reason="regularised unyielded material creeps at ~tau/mu0: "
+                   "with mu0 = 1000 mu_B the phi - 10 deg slope moves ~1.7 dp in 1 s")
+def test_submerged_slope_gentler_stands_with_default_mu0():
+    moved, _ = _slope_moved(["slope.angle_deg=21"])
+    assert moved < 0.5 * 0.01
 
 
 def _rigid_bed_variant(raw):
@@ -131,12 +195,15 @@ def _rigid_bed_variant(raw):
     return rigid
 
 
-def test_erodible_dam_break_runs_conserves_and_erodes():
+@pytest.mark.parametrize("unyielded", ["viscous", "rigid"])
+def test_erodible_dam_break_runs_conserves_and_erodes(unyielded):
     """Case 7: runs to 0.75 s, masses exact, erosion at the dam site, front slower than
-    over a rigid bed with the same water column; outputs at 0.25, 0.5, 0.75 s."""
+    over a rigid bed with the same water column; outputs at 0.25, 0.5, 0.75 s; with
+    either treatment of unyielded sediment."""
     dp = 0.01
     raw = yaml.safe_load(resolve_path("erodible_dam_break_fc").read_text())
     raw["resolution"]["dp"] = dp
+    raw.setdefault("sediment", {})["unyielded"] = unyielded
     results = {}
     for name, scene_raw in (("erodible", raw), ("rigid", _rigid_bed_variant(raw))):
         sim = Simulation(Scene(scene_raw, name))

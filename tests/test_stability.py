@@ -143,13 +143,17 @@ def test_long_run_ten_seconds():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the mobile PVC bed is carried to the end wall and "
-                   "piles up there (+12 cm in 10 s at dp = 0.02): see issue 5's note")
+@pytest.mark.xfail(strict=True, reason="the unyielded bed creeps as a mu0 = 1000 mu_B fluid "
+                   "squeezed by the surge (lower half of the bed: median 25 mm in 1 s, "
+                   "0.16 m in 10 s at dp = 0.02) and piles up at the end wall: issue 5's note")
 def test_long_run_bed_far_downstream_stays():
+    """No drift of the bed beyond the scour zone: the last 0.3 m of bed keeps its level
+    within 2 dp, and the lower half of the bed moves less than one dp."""
     sim, rec = _ten_seconds()
     bed = np.asarray(rec.profiles["bed_elevation"])
     far = rec.x > rec.x.max() - 0.3
     assert np.nanmax(np.abs(bed[-1, far] - bed[0, far])) < 2 * 0.02
+    assert series(rec, "deep_bed_displacement").max() < 0.02
 
 
 def test_bitwise_reproducible():
