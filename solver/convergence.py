@@ -27,18 +27,7 @@ def observed_order(h, f, iterations=50):
                    kind="converged" if e21 == 0.0 else "divergent")
         return out
     s = math.copysign(1.0, e32 / e21)
-    # fixed point of p = (ln|e32/e21| + q(p)) / ln r21 (no abs: p <= 0 means divergence)
-    p = math.log(abs(e32 / e21)) / math.log(r21)
-    for _ in range(iterations):
-        if p <= 0.0:
-            break
-        num, den = r21**p - s, r32**p - s
-        q = math.log(num / den) if num > 0 and den > 0 else 0.0
-        p_new = (math.log(abs(e32 / e21)) + q) / math.log(r21)
-        if abs(p_new - p) < 1e-12:
-            p = p_new
-            break
-        p = p_new
+    p = _solve_order(abs(e32 / e21), r21, r32, s)
     kind = "monotone" if s > 0 else "oscillatory"
     if not math.isfinite(p) or p <= 0.0:
         kind = "divergent"
@@ -48,6 +37,24 @@ def observed_order(h, f, iterations=50):
     out.update(p=p, gci=gci, uncertainty=gci * abs(f1) if math.isfinite(gci) else math.nan,
                extrapolated=ext, kind=kind)
     return out
+
+
+def _solve_order(ratio, r21, r32, s, p_max=50.0):
+    """Root p > 0 of Celik's p ln r21 = ln ratio + ln((r21^p - s) / (r32^p - s)), i.e. of
+    ratio = r21^p (r32^p - s) / (r21^p - s). The right side rises monotonically with p, so
+    bisection finds the root wherever one exists (the fixed-point iteration of the paper
+    overshoots to p < 0 when r32 > r21, as on this ladder: 0.005 / 0.00625 / 0.01);
+    nan where none does (the sequence diverges)."""
+    def residual(p):
+        return p * math.log(r21) - math.log(ratio) - math.log((r21**p - s) / (r32**p - s))
+
+    lo, hi = 1e-9, p_max
+    if residual(lo) >= 0.0 or residual(hi) <= 0.0:
+        return math.nan
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if residual(mid) < 0.0 else (lo, mid)
+    return 0.5 * (lo + hi)
 
 
 def ladder_table(runs, profile_time):

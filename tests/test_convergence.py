@@ -20,6 +20,19 @@ def test_recovers_known_order_with_non_constant_ratio(p_true):
     assert res["uncertainty"] > abs(f[0] - 0.04)
 
 
+@pytest.mark.parametrize("p_true", [0.8, 2.0, 3.2, 6.0])
+def test_recovers_known_order_on_the_ladder_spacings(p_true):
+    """The study's ladder (5, 6.25, 10 mm) has r32 = 1.6 > r21 = 1.25, where the plain
+    fixed-point iteration for p overshoots to p < 0: the order must still be recovered."""
+    h = np.array([0.005, 0.00625, 0.01])
+    for sign in (1.0, -1.0):
+        f = 0.08 + sign * 40.0 * h**p_true
+        res = observed_order(h, f)
+        assert res["p"] == pytest.approx(p_true, rel=1e-6)
+        assert res["extrapolated"] == pytest.approx(0.08, rel=1e-6)
+        assert res["kind"] == "monotone"
+
+
 def test_oscillatory_and_converged_sequences_are_flagged():
     assert observed_order([1, 2, 4], [1.0, 1.1, 0.95])["kind"] == "oscillatory"
     res = observed_order([1, 2, 4], [1.0, 1.0, 1.2])

@@ -115,8 +115,8 @@ def test_stability_error_exits_3_and_writes_nothing(tmp_path):
     assert not (out / "run.nc").exists()
 
 
-def _long_run(t_end, dp):
-    sim, rec, _ = run_scene("study_case", ["barrier.height=0"], dp=dp, t_end=t_end)
+def _long_run(t_end, dp, extra=()):
+    sim, rec, _ = run_scene("study_case", ["barrier.height=0", *extra], dp=dp, t_end=t_end)
     energy = series(rec, "kinetic_energy") + series(rec, "potential_energy")
     assert energy.max() <= 1.01 * energy[0]
     assert_sound(sim, rec, water_density_error=0.05)
@@ -128,9 +128,9 @@ def test_long_run_short_variant():
     _long_run(3.0, 0.025)
 
 
-@functools.lru_cache(maxsize=1)
-def _ten_seconds():
-    return _long_run(10.0, 0.02)
+@functools.lru_cache(maxsize=2)
+def _ten_seconds(unyielded="viscous"):
+    return _long_run(10.0, 0.02, [f"sediment.unyielded={unyielded}"])
 
 
 @pytest.mark.slow
@@ -147,9 +147,23 @@ def test_long_run_ten_seconds():
                    "squeezed by the surge (lower half of the bed: median 25 mm in 1 s, "
                    "0.16 m in 10 s at dp = 0.02) and piles up at the end wall: issue 5's note")
 def test_long_run_bed_far_downstream_stays():
-    """No drift of the bed beyond the scour zone: the last 0.3 m of bed keeps its level
-    within 2 dp, and the lower half of the bed moves less than one dp."""
-    sim, rec = _ten_seconds()
+    """No drift of the bed beyond the scour zone (default viscous unyielded sediment)."""
+    _assert_far_bed_stays(*_ten_seconds())
+
+
+@pytest.mark.slow
+def test_long_run_bed_far_downstream_stays_with_rigid_unyielded_sediment():
+    """The same 10 s run with sediment.unyielded = rigid: energy bounded, water at rest,
+    and the bed beyond the scour zone stays."""
+    sim, rec = _ten_seconds("rigid")
+    ke = series(rec, "kinetic_energy")
+    assert ke[-1] < 0.02 * ke.max()
+    _assert_far_bed_stays(sim, rec)
+
+
+def _assert_far_bed_stays(sim, rec):
+    """The last 0.3 m of bed keeps its level within 2 dp, and the lower half of the bed
+    moves less than one dp."""
     bed = np.asarray(rec.profiles["bed_elevation"])
     far = rec.x > rec.x.max() - 0.3
     assert np.nanmax(np.abs(bed[-1, far] - bed[0, far])) < 2 * 0.02

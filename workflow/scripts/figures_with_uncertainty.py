@@ -21,10 +21,15 @@ for _, row in gci.iterrows():
     L_mm, H_mm = (int(v) for v in row.case[1:].split("_H"))
     i = np.nonzero(np.isclose(ds.apron_length.values, L_mm / 1000))[0]
     j = np.nonzero(np.isclose(ds.barrier_height.values, H_mm / 1000))[0]
-    if len(i) and len(j):
-        # relative GCI of the ladder applied to the study's value of that case
-        unc[i[0], j[0]] = row.gci * float(ds.max_scour_depth[i[0], j[0]])
-ds["max_scour_depth_uncertainty"] = (("apron_length", "barrier_height"), unc,
-                                     {"units": "m", "long_name": "GCI uncertainty"})
+    if len(i) and len(j) and np.isfinite(row.extrapolated):
+        # discretisation error of the study's (coarser) value: its distance from the
+        # Richardson-extrapolated value with Roache's safety factor 1.25, plus the
+        # uncertainty of the extrapolation itself (the GCI of the finest level)
+        study_value = float(ds.max_scour_depth[i[0], j[0]])
+        unc[i[0], j[0]] = 1.25 * abs(study_value - row.extrapolated) + row.uncertainty
+ds["max_scour_depth_uncertainty"] = (
+    ("apron_length", "barrier_height"), unc,
+    {"units": "m", "long_name": "discretisation uncertainty of the max scour depth "
+     "(1.25 |S - S_extrapolated| + GCI of the finest ladder level)"})
 fig8(ds, best, sm.output.vs_height)
 fig9(ds, best, sm.output.vs_length)
