@@ -9,7 +9,7 @@ import pandas as pd
 import xarray as xr
 
 
-def observed_order(h, f, iterations=50):
+def observed_order(h, f):
     """Observed order p and GCI of the finest value from three levels.
 
     h: spacings (any order), f: the values. Returns a dict with p, gci (relative),
@@ -51,10 +51,17 @@ def _solve_order(ratio, r21, r32, s, p_max=50.0):
     lo, hi = 1e-9, p_max
     if residual(lo) >= 0.0 or residual(hi) <= 0.0:
         return math.nan
-    for _ in range(200):
+    for _ in range(100):  # halves the bracket to below machine precision
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if residual(mid) < 0.0 else (lo, mid)
     return 0.5 * (lo + hi)
+
+
+def coarse_uncertainty(value, extrapolated, fine_uncertainty, safety=1.25):
+    """Discretisation uncertainty of a coarser level's value: its distance from the
+    Richardson-extrapolated value with Roache's safety factor, plus the uncertainty of the
+    extrapolation itself (the GCI of the finest level, absolute)."""
+    return safety * abs(value - extrapolated) + fine_uncertainty
 
 
 def ladder_table(runs, profile_time):

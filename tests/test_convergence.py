@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from solver.convergence import observed_order
+from solver.convergence import coarse_uncertainty, observed_order
 
 
 @pytest.mark.parametrize("p_true", [1.0, 2.0, 1.5])
@@ -31,6 +31,16 @@ def test_recovers_known_order_on_the_ladder_spacings(p_true):
         assert res["p"] == pytest.approx(p_true, rel=1e-6)
         assert res["extrapolated"] == pytest.approx(0.08, rel=1e-6)
         assert res["kind"] == "monotone"
+
+
+@pytest.mark.parametrize("p_true", [1.0, 2.0, 3.2])
+def test_coarse_uncertainty_brackets_the_true_error_of_a_coarser_level(p_true):
+    """Study value at dp = 12.5 mm, ladder 5 / 6.25 / 10 mm: the bar covers its true error."""
+    h = np.array([0.005, 0.00625, 0.01])
+    f_exact, c = 0.08, 40.0
+    res = observed_order(h, f_exact + c * h**p_true)
+    study = f_exact + c * 0.0125**p_true
+    assert coarse_uncertainty(study, res["extrapolated"], res["uncertainty"]) > abs(study - f_exact)
 
 
 def test_oscillatory_and_converged_sequences_are_flagged():

@@ -148,20 +148,20 @@ def test_long_run_ten_seconds():
                    "0.16 m in 10 s at dp = 0.02) and piles up at the end wall: issue 5's note")
 def test_long_run_bed_far_downstream_stays():
     """No drift of the bed beyond the scour zone (default viscous unyielded sediment)."""
-    _assert_far_bed_stays(*_ten_seconds())
+    _assert_far_bed_stays(_ten_seconds()[1])
 
 
 @pytest.mark.slow
 def test_long_run_bed_far_downstream_stays_with_rigid_unyielded_sediment():
     """The same 10 s run with sediment.unyielded = rigid: energy bounded, water at rest,
     and the bed beyond the scour zone stays."""
-    sim, rec = _ten_seconds("rigid")
+    _, rec = _ten_seconds("rigid")
     ke = series(rec, "kinetic_energy")
     assert ke[-1] < 0.02 * ke.max()
-    _assert_far_bed_stays(sim, rec)
+    _assert_far_bed_stays(rec)
 
 
-def _assert_far_bed_stays(sim, rec):
+def _assert_far_bed_stays(rec):
     """The last 0.3 m of bed keeps its level within 2 dp, and the lower half of the bed
     moves less than one dp."""
     bed = np.asarray(rec.profiles["bed_elevation"])

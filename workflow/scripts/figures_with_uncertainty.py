@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from solver.convergence import coarse_uncertainty
 from solver.database import open_study
 from solver.plots import fig8, fig9
 
@@ -22,11 +23,9 @@ for _, row in gci.iterrows():
     i = np.nonzero(np.isclose(ds.apron_length.values, L_mm / 1000))[0]
     j = np.nonzero(np.isclose(ds.barrier_height.values, H_mm / 1000))[0]
     if len(i) and len(j) and np.isfinite(row.extrapolated):
-        # discretisation error of the study's (coarser) value: its distance from the
-        # Richardson-extrapolated value with Roache's safety factor 1.25, plus the
-        # uncertainty of the extrapolation itself (the GCI of the finest level)
-        study_value = float(ds.max_scour_depth[i[0], j[0]])
-        unc[i[0], j[0]] = 1.25 * abs(study_value - row.extrapolated) + row.uncertainty
+        # the study runs at a coarser dp than the ladder's finest level
+        unc[i[0], j[0]] = coarse_uncertainty(float(ds.max_scour_depth[i[0], j[0]]),
+                                             row.extrapolated, row.uncertainty)
 ds["max_scour_depth_uncertainty"] = (
     ("apron_length", "barrier_height"), unc,
     {"units": "m", "long_name": "discretisation uncertainty of the max scour depth "
