@@ -7,9 +7,15 @@ sediment, the rheology) of the *next* evaluation is computed, as DualSPHysics do
 
 Viscous term (choice (i) of PHYSICS.md section 4, the Morris / Lo & Shao operator):
     sum_b m_b (mu_a + mu_b) / (rho_a rho_b) * (r_ab . grad W) / (r^2 + eta^2) * u_ab,
-i.e. an arithmetic mean of the dynamic viscosities; for equal densities this is the
-Lo & Shao form 4 nu r.gradW / ((rho_a + rho_b)(r^2 + eta^2)) u_ab. A boundary
-neighbour takes mu_a and, in the viscous term and the velocity gradient only, the
+where (mu_a + mu_b) stands for twice the pair viscosity: by default (physics.
+viscosity_mean) the harmonic mean 2 mu_a mu_b / (mu_a + mu_b), which across a water-
+sediment interface is set by the smaller viscosity, or the arithmetic mean, which for
+equal densities is the Lo & Shao form 4 nu r.gradW / ((rho_a + rho_b)(r^2 + eta^2)) u_ab. A boundary
+neighbour takes mu_a, and so does a held sediment particle (sediment.unyielded =
+rigid): it is a rigid base, and the shear stress on a base is that of the material
+flowing over it (its own mu ~ mu0 would glue a released layer to it, creeping at
+~ tau dp / mu0: the face of a failing slope stalled at ~1 mm/s). A boundary neighbour
+also takes, in the viscous term and the velocity gradient only, the
 no-slip ghost velocity of Adami et al. (2012, J. Comput. Phys. 231:7057):
 u_ghost = 2 u_wall - (Shepard average of the fluid velocity around the wall particle).
 A wall velocity of zero alone would let the fluid slip (a Poiseuille profile 14 % fast
@@ -71,7 +77,8 @@ def hydrostatic_density_difference(dz, rho0, gamma, g_abs, c0):
 def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
              tau_xx, tau_xz, tau_zz, rho0_phase,
              ghost_vx, ghost_vz, cell_start, grid, prm,
-             drho, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out, ghost_vz_out, cv):
+             drho, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out, ghost_vz_out, cv,
+             frozen):
     """One force evaluation; writes drho/dt, acceleration, velocity gradient,
     max_b |h u_ab.r_ab/(r^2+eta^2)| (for the time step) of every particle, and the
     sediment volume fraction c_v = sum_sed V_b W_ab / sum_fluid V_b W_ab of sediment."""
@@ -165,7 +172,8 @@ def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
                     dwdx -= volb * dvz * f * dx
                     dwdz -= volb * dvz * f * dz
                     if laminar_a:
-                        mub = mu[b] if fluid_b else mua
+                        # a wall and a held (rigid unyielded) sediment particle take mu_a
+                        mub = mu[b] if fluid_b and not frozen[b] else mua
                         if prm.harmonic_mean:  # 2 x the pair viscosity
                             mu2 = 4.0 * mua * mub / (mua + mub)
                         else:

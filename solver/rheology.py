@@ -11,12 +11,14 @@ In a still saturated bed this gives p' = (rho_sat - rho_w) g (z_s - z): the skel
 carries the buoyant weight, whatever depth of water lies above (test_sediment.py checks
 both). Without water in the scene (dry granular material) p' = max(p, 0).
 
-Unyielded material (sediment.unyielded). `viscous` (default, PHYSICS.md S8): it is a fluid
-of viscosity ~mu0 and creeps at a rate ~ stress / mu0 (with mu0 = 1000 mu_B a submerged
-slope gentler than phi creeps ~1.7 dp/s at dp = 0.01 and a 0.10 m bed squeezed by the
-surge flows as a whole). `rigid`: the mu0 -> infinity limit of the plateau; a sediment
-particle is held still (velocity zero, position fixed; its density and pressure still
-evolve) unless it has yielded by one of two tests:
+Unyielded material (sediment.unyielded). `viscous` (the solver's default, PHYSICS.md S8
+as written): it is a fluid of viscosity ~mu0 and creeps at a rate ~ stress / mu0 (with
+mu0 = 1000 mu_B a submerged slope gentler than phi creeps ~1.7 dp/s at dp = 0.01 and a
+0.10 m bed squeezed by the surge flows as a whole). `rigid` (for a bed resting on a
+floor; a plug carried between yielded layers, as in bingham_plug, needs `viscous`): the
+mu0 -> infinity limit of the plateau; a sediment particle is held still (velocity zero,
+position fixed; its density and pressure still evolve) unless it has yielded by one of
+two tests:
   1. the Cross model says it flows: K gdot >= 1 with K = mu0 / tau_y (the transition of
      S8, where mu_eff = mu0 / 2): it is sheared by moving neighbours (water or sediment);
   2. the bed surface of its column is steeper than the material can stand: in the
@@ -24,11 +26,17 @@ evolve) unless it has yielded by one of two tests:
      a surface of slope s is rho' g d |s| against tau_y = 3 alpha_phi rho' g d + kappa_c,
      so it fails where rho' g d (|s| - 3 alpha_phi) > kappa_c (|s| > 0.49 for phi = 31
      deg, c = 0); rho' = rho_sat - rho_w (rho_sat when dry). Only material above the
-     lowest surface within +-3 columns (less one dp) can fail this way: a steep face
-     fails from its surface, not down to the floor under it.
+     repose surface (less one dp) can fail this way: the highest surface under the bed
+     whose slope nowhere exceeds 3 alpha_phi. A face steeper than that holds the wedge
+     between the two in excess; it lets that whole wedge go (a physical size, the same
+     at every dp), not the floor under it, and a flat bed only from its top layer.
+Only bed (c_v >= bed_fraction) is held: a sediment particle entrained into the water is in
+transport (held in a 3 m/s jet, continuity compressed it, its p' and so its tau_y rose and
+kept it held: the density guard stopped a dp = 0.005 study run at t = 0.51 s).
 A held particle still gets gdot from its neighbours, so erosion starts where the flow
 shears the bed, and a failing face lets go layer by layer; moving particles keep the
-Bingham-Cross viscosity of S8.
+Bingham-Cross viscosity of S8, and a held neighbour is a rigid base to them (the pair
+viscosity takes the moving particle's own mu, as at a wall: solver/forces.py).
 """
 
 import math
@@ -128,14 +136,13 @@ def effective_pressure(x, z, press, phase, is_fluid, sed_phase, x_lo, dp, top, r
 
 
 @njit(cache=True)
-def surface_slopes(z, top, dp, slope, window_min, reach=3):
+def surface_slopes(z, top, dp, slope, reach=3):
     """Bed-surface slope of every column, a least-squares line through the tops of the
     bed columns within +-reach (a two-point difference on the lattice staircase is off by
-    up to dp / (2 reach dp)), and the lowest surface in that window; NaN without bed."""
+    up to dp / (2 reach dp)); NaN without bed."""
     ncol = top.shape[0]
     for c in range(ncol):
         slope[c] = np.nan
-        window_min[c] = np.nan
         if top[c] < 0:
             continue
         sx = 0.0
@@ -143,7 +150,6 @@ def surface_slopes(z, top, dp, slope, window_min, reach=3):
         sxx = 0.0
         sxz = 0.0
         m = 0
-        low = z[top[c]]
         for k in range(max(c - reach, 0), min(c + reach + 1, ncol)):
             if top[k] < 0:
                 continue
@@ -154,29 +160,47 @@ def surface_slopes(z, top, dp, slope, window_min, reach=3):
             sxx += xk * xk
             sxz += xk * zk
             m += 1
-            low = min(low, zk)
         den = m * sxx - sx * sx
         slope[c] = (m * sxz - sx * sz) / den if m > 1 and den > 0.0 else 0.0
-        window_min[c] = low + 0.5 * dp
+
+
+@njit(cache=True)
+def repose_surface(z, top, floor, dp, tan_repose, repose):
+    """The highest surface under the bed surface whose slope nowhere exceeds tan_repose:
+    z_r[c] = min(z_s[c], z_r[c -+ 1] + tan_repose dp), swept left to right and back. The
+    bed surface z_s is the column top + dp/2, and the solid level floor[c] where a column
+    has no bed (a bed ending at a free toe is unsupported there; +inf: no constraint)."""
+    ncol = top.shape[0]
+    reach = tan_repose * dp
+    prev = np.inf
+    for c in range(ncol):
+        z_s = z[top[c]] + 0.5 * dp if top[c] >= 0 else floor[c]
+        prev = min(z_s, prev + reach)
+        repose[c] = prev
+    prev = np.inf
+    for c in range(ncol - 1, -1, -1):
+        prev = min(repose[c], prev + reach)
+        repose[c] = prev
 
 
 @njit(cache=True)
 def hold_unyielded(x, z, phase, is_fluid, cv, gamma_dot, p_eff, sed_phase, x_lo, dp, top,
-                   rp, slope, window_min, frozen):
+                   rp, floor, slope, repose, frozen):
     """Rigid unyielded sediment (module docstring): frozen[a] is True where sediment
     particle a has not yielded by either test and is held still."""
-    surface_slopes(z, top, dp, slope, window_min)
+    surface_slopes(z, top, dp, slope)
+    repose_surface(z, top, floor, dp, 3.0 * rp.alpha_phi, repose)
     ncol = top.shape[0]
     rho_buoyant = rp.rho_sediment - (rp.rho_water if rp.saturated else 0.0)
     for a in range(x.shape[0]):
         frozen[a] = False
-        if not (is_fluid[a] and phase[a] == sed_phase) or cv[a] < rp.suspension_fraction:
-            continue
+        if not (is_fluid[a] and phase[a] == sed_phase) or cv[a] < rp.bed_fraction:
+            continue  # only bed is held: a grain carried in the water is in transport
         tau_y = yield_stress(p_eff[a], rp.alpha_phi, rp.kappa_c)
         if tau_y <= 0.0 or rp.mu0 * gamma_dot[a] >= tau_y:
             continue  # no strength, or the Cross model says it flows (K gdot >= 1)
         c = min(max(int((x[a] - x_lo) / dp), 0), ncol - 1)
-        if top[c] >= 0 and z[a] > window_min[c] - dp:
+        if top[c] >= 0 and z[a] > repose[c] - dp:
             depth = z[top[c]] + 0.5 * dp - z[a]
             drive = rho_buoyant * rp.g_abs * depth
             if drive * (abs(slope[c]) - 3.0 * rp.alpha_phi) > rp.kappa_c:

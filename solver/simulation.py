@@ -33,7 +33,8 @@ class Simulation:
         self.n_columns = int(round(tank["length"] / self.model.dp)) + 1
         self.column_top = np.full(self.n_columns, -1, np.int64)
         self.column_slope = np.zeros(self.n_columns)
-        self.column_low = np.zeros(self.n_columns)
+        self.column_repose = np.zeros(self.n_columns)
+        self.column_floor = self._column_floors()
         self.t = 0.0
         self.steps = 0
         self.force_evaluations = 0
@@ -53,13 +54,24 @@ class Simulation:
         order, self.cell_start = counting_sort(p.x, p.z, self.grid)
         p.reorder(order)
 
+    def _column_floors(self):
+        """The solid level under every column: the bottom of its lowest fluid particle at
+        t = 0 (floor, apron or barrier top); +inf where a column holds no fluid."""
+        p, dp = self.p, self.model.dp
+        floor = np.full(self.n_columns, np.inf)
+        fluid = p.is_fluid
+        cols = np.clip(((p.x[fluid] - self.column_x0) / dp).astype(np.int64), 0,
+                       self.n_columns - 1)
+        np.minimum.at(floor, cols, p.z[fluid] - 0.5 * dp)
+        return floor
+
     def evaluate(self):
         p, m = self.p, self.model
         interact(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.mass, p.phase, p.is_fluid, p.mu,
                  p.tau_xx, p.tau_xz, p.tau_zz, m.rho0, p.ghost_vx, p.ghost_vz,
                  self.cell_start, self.grid, m.forces,
                  p.drho, p.ax, p.az, p.gxx, p.gxz, p.gzx, p.gzz, p.visc_signal,
-                 p.ghost_vx_out, p.ghost_vz_out, p.cv)
+                 p.ghost_vx_out, p.ghost_vz_out, p.cv, p.frozen)
         p.swap_ghost()
         if m.sps:
             sps_stress(p.gxx, p.gxz, p.gzx, p.gzz, p.rho, p.is_fluid, p.phase, WATER,
@@ -75,7 +87,8 @@ class Simulation:
             if rp.rigid_unyielded:
                 hold_unyielded(p.x, p.z, p.phase, p.is_fluid, p.cv, p.gamma_dot, p.p_eff,
                                SEDIMENT, self.column_x0, m.dp, self.column_top, rp,
-                               self.column_slope, self.column_low, p.frozen)
+                               self.column_floor, self.column_slope, self.column_repose,
+                               p.frozen)
         self.force_evaluations += 1
 
     def prime(self):

@@ -17,6 +17,9 @@ SERIES_VARS = ("max_scour_depth", "max_scour_x", "eroded_area", "deposited_area"
                "front_position", "water_mass", "sediment_mass", "max_density_error",
                "kinetic_energy", "n_suspended", "deep_bed_displacement")
 GEOMETRY_ATTRS = ("dam.x", "floor.level", "barrier.length", "tank.length", "column.height")
+# the sediment model the database was computed with (its answer depends on it)
+MODEL_ATTRS = ("sediment.material", "sediment.unyielded", "sediment.mu0_factor",
+               "sediment.friction_angle_deg")
 RUN_ATTRS = ("dp", "n_particles", "n_steps", "wall_time_s", "c0", "max_mach")
 
 
@@ -62,7 +65,8 @@ def gather(cases, window, config=None) -> xr.Dataset:
     for L, H, path in cases:
         with xr.open_dataset(path) as run:
             parts.append(case_dataset(run.load(), L, H, window))
-            geometry = {k: run.attrs[k] for k in GEOMETRY_ATTRS if k in run.attrs}
+            geometry = {k: run.attrs[k] for k in GEOMETRY_ATTRS + MODEL_ATTRS
+                        if k in run.attrs}
     ds = xr.combine_by_coords(parts, combine_attrs="drop")
     for name in ds.variables:
         units, long_name = ATTRS.get(name) or VARIABLES.get(name, (None, None))

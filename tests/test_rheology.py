@@ -13,6 +13,7 @@ from solver.rheology import (
     cross_viscosity,
     drucker_prager,
     hold_unyielded,
+    repose_surface,
     shear_rate,
     vand_viscosity,
     yield_stress,
@@ -110,7 +111,7 @@ def _uniform_slope(tan_beta, dp=0.01, depth=0.1, length=0.6):
     p_eff = (1324.0 - 1000.0) * 9.81 * (z_s - z)
     frozen = np.zeros(n, np.bool_)
     hold_unyielded(x, z, phase, fluid, cv, np.zeros(n), p_eff, 1, 0.0, dp, top, rp,
-                   np.zeros(len(top)), np.zeros(len(top)), frozen)
+                   np.zeros(len(top)), np.zeros(len(top)), np.zeros(len(top)), frozen)
     face = (z_s > 3 * dp) & (x > 3 * dp) & (x < length - 3 * dp)  # away from the ends
     return frozen, face, rp
 
@@ -143,5 +144,37 @@ def test_rigid_bed_releases_what_the_cross_model_says_flows():
         out = np.zeros(1, np.bool_)
         hold_unyielded(x, z, np.ones(1, np.int32), np.ones(1, np.bool_), one,
                        np.array([gdot]), np.array([100.0]), 1, 0.0, 0.01, top, rp,
-                       np.zeros(1), np.zeros(1), out)
+                       np.zeros(1), np.zeros(1), np.zeros(1), out)
         assert out[0] == held
+
+
+def test_repose_surface_of_a_wedge_is_the_cut_at_the_repose_angle():
+    """A 46 deg wedge (crest at 0.08 m, toe at x = 0.127 m) on a floor at z = 0: the repose
+    surface is the wedge cut by the line rising at tan_r from the toe's floor, i.e.
+    min(surface, tan_r (x_toe - x)); and on the bare floor beyond the toe it is the floor.
+    A flat bed is its own repose surface, and a gap without fluid (floor = +inf) breaks
+    the chain instead of pulling the surface down."""
+    dp, tan_r = 0.005, 0.494
+    xc = (np.arange(60) + 0.5) * dp
+    surface = np.clip(0.08 - (xc - 0.05) * math.tan(math.radians(46.0)), 0.0, 0.08)
+    n_layers = np.floor(surface / dp + 1e-9).astype(int)  # lattice columns of the wedge
+    z = np.concatenate([(np.arange(k) + 0.5) * dp for k in n_layers])
+    x = np.concatenate([np.full(k, c) for c, k in zip(xc, n_layers, strict=True)])
+    top = np.full(60, -1, np.int64)
+    column_tops(x, z, np.ones(len(z), np.int32), np.ones(len(z), np.bool_), np.ones(len(z)),
+                1, 0.0, dp, 0.5, top)
+    floor = np.zeros(60)
+    repose = np.zeros(60)
+    repose_surface(z, top, floor, dp, tan_r, repose)
+    z_s = np.where(top >= 0, n_layers * dp, 0.0)
+    toe = xc[n_layers > 0].max() + 0.5 * dp  # right edge of the last bed column
+    expected = np.minimum(z_s, np.maximum(tan_r * (toe - xc - 0.5 * dp), 0.0))
+    assert np.all(repose <= z_s + 1e-12)
+    assert np.all(np.diff(repose) >= -tan_r * dp - 1e-12)  # nowhere steeper than tan_r
+    assert np.allclose(repose, expected, atol=tan_r * dp)
+    z_flat = np.array([0.0125])
+    repose_surface(z_flat, np.zeros(60, np.int64), floor, dp, tan_r, repose)
+    assert np.allclose(repose, 0.015)
+    top_gap = np.where(np.arange(60) < 30, 0, -1).astype(np.int64)
+    repose_surface(z_flat, top_gap, np.full(60, np.inf), dp, tan_r, repose)
+    assert np.allclose(repose[:30], 0.015) and np.all(repose[30:] > 0.015)

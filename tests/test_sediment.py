@@ -141,23 +141,37 @@ def _slope_moved(over, dp=0.01):
 
 def test_rigid_unyielded_slope_gentler_than_friction_angle_stands():
     """Case 6 (standing half) with sediment.unyielded = rigid and the default mu0 =
-    1000 mu_B: phi - 10 deg, 1 s: the surface moves less than 0.5 dp."""
+    1000 mu_B: phi - 10 deg, 1 s: the surface moves less than 0.5 dp (measured 0)."""
     moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.unyielded=rigid"])
     assert moved < 0.5 * 0.01
 
 
 def test_rigid_unyielded_slope_steeper_than_friction_angle_lets_go():
-    """With sediment.unyielded = rigid the phi + 15 deg face is released by the
-    infinite-slope test and flattens by more than 5 deg in 1 s (measured 46 -> 35 deg at
-    dp = 0.01, 37 deg at dp = 0.005: it stalls above phi, see the closing note of issue 3)."""
+    """With sediment.unyielded = rigid the phi + 15 deg face is released down to its
+    repose surface and flattens by more than 5 deg in 1 s (measured 46 -> 37.6 deg at
+    dp = 0.01, where the 0.08 m slope is 8 particles tall; 32.3 deg at dp = 0.005, the
+    slow test below)."""
     _, sim = _slope_moved(["slope.angle_deg=46", "sediment.unyielded=rigid"])
     height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
     assert face_angle(sim.p, 0.01, height, crest) < 46.0 - 5.0
 
 
+@pytest.mark.slow
+def test_rigid_unyielded_slope_case_6_at_dp_0005():
+    """Case 6, both halves, with sediment.unyielded = rigid at dp = 0.005 (16 particles
+    over the slope height): phi + 15 deg flattens to within 5 deg of phi in 1 s (measured
+    32.3 deg), phi - 10 deg moves less than 0.5 dp (measured 0.07 dp)."""
+    dp = 0.005
+    _, sim = _slope_moved(["slope.angle_deg=46", "sediment.unyielded=rigid"], dp=dp)
+    height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
+    assert face_angle(sim.p, dp, height, crest) < 31.0 + 5.0
+    moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.unyielded=rigid"], dp=dp)
+    assert moved < 0.5 * dp
+
+
 def test_rigid_unyielded_bed_does_not_creep_under_the_surge():
     """sediment.unyielded = rigid, study tank without barrier, dp = 0.02, 2 s: the lower
-    half of the bed moves less than a quarter dp (the viscous default moves it ~40 mm,
+    half of the bed moves less than a quarter dp (the viscous option moves it ~40 mm,
     see test_stability's long run); masses exact; the bed still scours."""
     sim, rec, _ = run_scene("study_case", ["barrier.height=0", "sediment.unyielded=rigid"],
                             dp=0.02, t_end=2.0)
@@ -228,11 +242,13 @@ def test_erodible_dam_break_runs_conserves_and_erodes(unyielded):
     assert front_erodible < front_rigid
 
 
+@pytest.mark.parametrize("unyielded", ["rigid", "viscous"])
 @pytest.mark.parametrize("height", [0.1, 0.0])
-def test_study_case_short_run_is_sound(height):
+def test_study_case_short_run_is_sound(height, unyielded):
     """study_case with the tallest barrier and without one, 0.6 s at dp = 0.02 (the full
-    2 s runs are slow-marked): no NaN, nothing through a wall, masses exact."""
-    _check_study_case(height, t_end=0.6)
+    2 s runs are slow-marked), with either treatment of unyielded sediment: no NaN,
+    nothing through a wall, masses exact."""
+    _check_study_case(height, t_end=0.6, extra=[f"sediment.unyielded={unyielded}"])
 
 
 @pytest.mark.slow
@@ -241,8 +257,9 @@ def test_study_case_full_run_is_sound(height):
     _check_study_case(height, t_end=2.0)
 
 
-def _check_study_case(height, t_end):
-    sim, rec, _ = run_scene("study_case", [f"barrier.height={height}"], dp=0.02, t_end=t_end)
+def _check_study_case(height, t_end, extra=()):
+    sim, rec, _ = run_scene("study_case", [f"barrier.height={height}", *extra], dp=0.02,
+                            t_end=t_end)
     has_barrier = "barrier" in sim.geometry.solids
     assert has_barrier == (height > 0)
     assert series(rec, "n_outside").max() == 0

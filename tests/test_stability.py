@@ -147,7 +147,7 @@ def test_long_run_ten_seconds():
                    "squeezed by the surge (lower half of the bed: median 25 mm in 1 s, "
                    "0.16 m in 10 s at dp = 0.02) and piles up at the end wall: issue 5's note")
 def test_long_run_bed_far_downstream_stays():
-    """No drift of the bed beyond the scour zone (default viscous unyielded sediment)."""
+    """No drift of the bed beyond the scour zone (the viscous unyielded option)."""
     _assert_far_bed_stays(_ten_seconds()[1])
 
 

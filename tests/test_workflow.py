@@ -53,6 +53,9 @@ def test_study_dataset_has_dimensions_and_provenance(finished):
     assert ds.max_scour_depth.dims == ("apron_length", "barrier_height")
     for key in ("solver_version", "git_commit", "config_sha256", "history", "Conventions"):
         assert key in ds.attrs
+    # the sediment model is part of the provenance (study_case: the default treatment)
+    assert ds.attrs["sediment.unyielded"] == "viscous"
+    assert ds.attrs["sediment.material"] == "pvc"
     for name, var in ds.variables.items():
         assert "units" in var.attrs, name
     assert list(ds.barrier_height.values) == [0.0, 0.05]
