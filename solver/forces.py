@@ -10,12 +10,11 @@ Viscous term (choice (i) of PHYSICS.md section 4, the Morris / Lo & Shao operato
 where (mu_a + mu_b) stands for twice the pair viscosity: by default (physics.
 viscosity_mean) the harmonic mean 2 mu_a mu_b / (mu_a + mu_b), which across a water-
 sediment interface is set by the smaller viscosity, or the arithmetic mean, which for
-equal densities is the Lo & Shao form 4 nu r.gradW / ((rho_a + rho_b)(r^2 + eta^2)) u_ab. A boundary
-neighbour takes mu_a, and so does a held sediment particle (sediment.unyielded =
-rigid): it is a rigid base, and the shear stress on a base is that of the material
-flowing over it (its own mu ~ mu0 would glue a released layer to it, creeping at
-~ tau dp / mu0: the face of a failing slope stalled at ~1 mm/s). A boundary neighbour
-also takes, in the viscous term and the velocity gradient only, the
+equal densities is the Lo & Shao form 4 nu r.gradW / ((rho_a + rho_b)(r^2 + eta^2)) u_ab.
+A boundary neighbour and a held sediment particle (sediment.unyielded = rigid) take mu_a:
+both are a rigid base, whose shear stress is that of the material flowing over it (a held
+particle's own mu ~ mu0 glued a released layer to it: a failing face crept at ~1 mm/s).
+A boundary neighbour also gives, in the viscous term and the velocity gradient only, the
 no-slip ghost velocity of Adami et al. (2012, J. Comput. Phys. 231:7057):
 u_ghost = 2 u_wall - (Shepard average of the fluid velocity around the wall particle).
 A wall velocity of zero alone would let the fluid slip (a Poiseuille profile 14 % fast
