@@ -1,6 +1,13 @@
 """Grid convergence: observed order and Roache's grid-convergence index (GCI) from the
 three finest levels of a resolution ladder (Celik et al. 2008, J. Fluids Eng. 130:078001,
-procedure for non-constant refinement ratios), and the ladder table."""
+procedure for non-constant refinement ratios), and the ladder table.
+
+Given the formal order of the method, the GCI uses the factor-of-safety method of
+Oberkampf & Roy (2010, Verification and Validation in Scientific Computing, sec. 8.6):
+the order in the GCI is the observed one limited to [0.5, formal] and the safety factor
+is 1.25 only where the observed order is within 10 % of the formal one, else 3. An
+observed order far from the formal one (p = 10 from two nearly equal fine values) then
+no longer buys a vanishing GCI."""
 
 import math
 
@@ -9,12 +16,14 @@ import pandas as pd
 import xarray as xr
 
 
-def observed_order(h, f):
+def observed_order(h, f, formal_order=None):
     """Observed order p and GCI of the finest value from three levels.
 
-    h: spacings (any order), f: the values. Returns a dict with p, gci (relative),
-    uncertainty (absolute, = gci |f_fine|), extrapolated value, and `kind`:
-    'monotone', 'oscillatory' (p from |ratios|, flagged) or 'divergent' (p undefined)."""
+    h: spacings (any order), f: the values, formal_order: the method's (None: plain
+    Celik GCI with Fs = 1.25 and the observed p). Returns a dict with p, p_gci and
+    safety (what the GCI used), gci (relative), uncertainty (absolute, = gci |f_fine|),
+    extrapolated value (Richardson with the observed p), and `kind`: 'monotone',
+    'oscillatory' (p from |ratios|, flagged) or 'divergent' (p undefined)."""
     order = np.argsort(h)
     h1, h2, h3 = (float(h[i]) for i in order[:3])
     f1, f2, f3 = (float(f[i]) for i in order[:3])
@@ -22,7 +31,8 @@ def observed_order(h, f):
     e21, e32 = f2 - f1, f3 - f2
     out = {"h": (h1, h2, h3), "f": (f1, f2, f3), "r21": r21, "r32": r32}
     if e21 == 0.0 or e32 == 0.0:
-        out.update(p=math.nan, gci=0.0 if e21 == 0.0 else math.nan,
+        out.update(p=math.nan, p_gci=math.nan, safety=math.nan,
+                   gci=0.0 if e21 == 0.0 else math.nan,
                    uncertainty=0.0 if e21 == 0.0 else math.nan, extrapolated=f1,
                    kind="converged" if e21 == 0.0 else "divergent")
         return out
@@ -32,9 +42,14 @@ def observed_order(h, f):
     if not math.isfinite(p) or p <= 0.0:
         kind = "divergent"
     ext = (r21**p * f1 - f2) / (r21**p - 1.0) if math.isfinite(p) and p > 0 else math.nan
+    p_gci, safety = p, 1.25
+    if formal_order is not None and kind != "divergent":
+        p_gci = min(max(0.5, p), formal_order)
+        safety = 1.25 if abs(p - formal_order) <= 0.1 * formal_order else 3.0
     rel = abs(e21 / f1) if f1 != 0 else math.nan
-    gci = 1.25 * rel / (r21**p - 1.0) if kind != "divergent" else math.nan
-    out.update(p=p, gci=gci, uncertainty=gci * abs(f1) if math.isfinite(gci) else math.nan,
+    gci = safety * rel / (r21**p_gci - 1.0) if kind != "divergent" else math.nan
+    out.update(p=p, p_gci=p_gci, safety=safety, gci=gci,
+               uncertainty=gci * abs(f1) if math.isfinite(gci) else math.nan,
                extrapolated=ext, kind=kind)
     return out
 
@@ -62,6 +77,13 @@ def coarse_uncertainty(value, extrapolated, fine_uncertainty, safety=1.25):
     Richardson-extrapolated value with Roache's safety factor, plus the uncertainty of the
     extrapolation itself (the GCI of the finest level, absolute)."""
     return safety * abs(value - extrapolated) + fine_uncertainty
+
+
+def spread_uncertainty(value, levels):
+    """Uncertainty of a value where the ladder shows no observed order (outside the
+    asymptotic range, nothing to extrapolate): its distance to the farthest of the finer
+    levels, so that the error bar spans every finer-level result."""
+    return float(np.max(np.abs(np.asarray(levels, dtype=float) - value)))
 
 
 def ladder_table(runs, profile_time):
@@ -96,14 +118,17 @@ def ladder_table(runs, profile_time):
     return table
 
 
-def gci_table(table):
+def gci_table(table, formal_order=None):
     """Observed order and GCI of the max scour depth per case (three finest levels)."""
     rows = []
     for case, group in table.groupby("case"):
         if len(group) < 3:
             continue
-        res = observed_order(group.dp.values, group.max_scour_depth.values)
-        rows.append({"case": case, "order": res["p"], "gci": res["gci"],
+        res = observed_order(group.dp.values, group.max_scour_depth.values, formal_order)
+        f1, f2, f3 = res["f"]
+        rows.append({"case": case, "order": res["p"], "order_in_gci": res["p_gci"],
+                     "safety_factor": res["safety"], "gci": res["gci"],
                      "uncertainty": res["uncertainty"], "extrapolated": res["extrapolated"],
-                     "kind": res["kind"], "finest_dp": res["h"][0]})
+                     "kind": res["kind"], "finest_dp": res["h"][0],
+                     "f1": f1, "f2": f2, "f3": f3})  # the three finest values, finest first
     return pd.DataFrame(rows)

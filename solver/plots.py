@@ -114,7 +114,9 @@ def fig7(ds, t, out):
     plt.close(fig)
 
 
-def _scour_lines(ds, out, along, over, best):
+def _scour_lines(ds, out, along, over, best, refined=None):
+    """refined: optional rows (apron_length, barrier_height, max_scour_depth,
+    uncertainty, dp) of a finer resolution, drawn as open diamonds with their bars."""
     table = max_scour_table(ds)
     fig, ax = plt.subplots(figsize=(6, 4))
     for value, group in table.groupby(over):
@@ -128,6 +130,12 @@ def _scour_lines(ds, out, along, over, best):
             ax.errorbar(x, y, yerr=yerr * 1000, marker="o", capsize=3, label=label)
         else:
             ax.plot(x, y, marker="o", label=label)
+    if refined is not None and len(refined):
+        rx = refined[along] * (1000 if along == "barrier_height" else 1)
+        dps = ", ".join(f"{d * 1000:g}" for d in sorted(set(refined["dp"])))
+        ax.errorbar(rx, refined["max_scour_depth"] * 1000,
+                    yerr=refined["uncertainty"] * 1000, fmt="D", mfc="none", color="k",
+                    capsize=3, label=f"ladder, finest dp = {dps} mm (GCI)")
     bx = best[along] * 1000 if along == "barrier_height" else best[along]
     ax.plot(bx, best["max_scour_depth"] * 1000, "k*", ms=14, label="optimum")
     ax.set_xlabel("barrier height H [mm]" if along == "barrier_height" else "apron length L [m]")
@@ -139,11 +147,11 @@ def _scour_lines(ds, out, along, over, best):
     plt.close(fig)
 
 
-def fig8(ds, best, out):
+def fig8(ds, best, out, refined=None):
     """Maximum scour depth against barrier height, one line per apron length."""
-    _scour_lines(ds, out, "barrier_height", "apron_length", best)
+    _scour_lines(ds, out, "barrier_height", "apron_length", best, refined)
 
 
-def fig9(ds, best, out):
+def fig9(ds, best, out, refined=None):
     """Maximum scour depth against apron length, one line per barrier height."""
-    _scour_lines(ds, out, "apron_length", "barrier_height", best)
+    _scour_lines(ds, out, "apron_length", "barrier_height", best, refined)

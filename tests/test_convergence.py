@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from solver.convergence import coarse_uncertainty, observed_order
+from solver.convergence import coarse_uncertainty, observed_order, spread_uncertainty
 
 
 @pytest.mark.parametrize("p_true", [1.0, 2.0, 1.5])
@@ -48,3 +48,40 @@ def test_oscillatory_and_converged_sequences_are_flagged():
     res = observed_order([1, 2, 4], [1.0, 1.0, 1.2])
     assert res["kind"] == "converged" and res["gci"] == 0.0
     assert math.isnan(observed_order([1, 2, 4], [1.0, 2.0, 2.1])["gci"])  # diverging
+
+
+def test_spread_uncertainty_spans_every_finer_level():
+    """Without an observed order the error bar of a coarser value reaches the farthest
+    finer-level value (and is zero only where they all agree with it)."""
+    levels = [0.043, 0.032, 0.035]
+    u = spread_uncertainty(0.0396, levels)
+    assert all(0.0396 - u <= f + 1e-15 and f <= 0.0396 + u + 1e-15 for f in levels)
+    assert u == pytest.approx(0.0396 - 0.032)
+    assert spread_uncertainty(0.04, [0.04, 0.04, 0.04]) == 0.0
+
+
+@pytest.mark.parametrize("p_true, safety", [(2.0, 1.25), (2.1, 1.25), (3.2, 3.0), (1.0, 3.0)])
+def test_factor_of_safety_gci_against_the_formal_order(p_true, safety):
+    """Oberkampf & Roy's factor-of-safety GCI with formal order 2: Fs = 1.25 where the
+    observed order is within 10 % of it, else 3 with the order limited to [0.5, 2]; it
+    never falls below the plain GCI and still brackets the true error."""
+    h = np.array([0.005, 0.00625, 0.01])
+    f = 0.04 + 30.0 * h**p_true
+    plain, limited = observed_order(h, f), observed_order(h, f, formal_order=2.0)
+    assert limited["p"] == pytest.approx(p_true, rel=1e-6)
+    assert limited["safety"] == safety
+    assert limited["p_gci"] == pytest.approx(min(p_true, 2.0), rel=1e-6)
+    assert limited["gci"] >= plain["gci"] * (1 - 1e-12)
+    assert limited["uncertainty"] > abs(f[0] - 0.04)
+
+
+def test_very_high_observed_order_does_not_buy_a_vanishing_gci():
+    """Two nearly equal fine values and a far coarse one (as the no-barrier ladder:
+    35.1 / 35.0 / 51.1 mm) give p ~ 10; the limited GCI uses p = 2 and Fs = 3."""
+    h = np.array([0.005, 0.00625, 0.01])
+    f = np.array([0.0351, 0.0350, 0.0511])
+    plain, limited = observed_order(h, f), observed_order(h, f, formal_order=2.0)
+    assert plain["p"] > 5.0
+    expected = 3.0 * abs((0.0350 - 0.0351) / 0.0351) / (1.25**2 - 1.0)
+    assert limited["gci"] == pytest.approx(expected, rel=1e-9)
+    assert limited["gci"] > 10 * plain["gci"]

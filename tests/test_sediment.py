@@ -57,15 +57,18 @@ def test_bingham_plug_flow():
     assert sim.model.rheology.kappa_c == pytest.approx(tau_y)  # phi = 0: tau_y = c
 
 
+@pytest.mark.parametrize("unyielded", ["rigid", "viscous"])
 @pytest.mark.parametrize("water_depth", [0.25, 0.10])
-def test_settled_bed_stays_and_carries_buoyant_weight(water_depth):
+def test_settled_bed_stays_and_carries_buoyant_weight(water_depth, unyielded):
     """Case 5: 1 s of a still saturated bed under still water: the bed surface moves
     less than 0.25 dp and p' = (rho_sat - rho_w) g (z_top - z) within 10 % below the
-    top two layers, for two water depths."""
-    sim0 = Simulation(load_scene("settled_bed", [f"water_layer.depth={water_depth}"]))
+    top two layers, for two water depths, with either treatment of unyielded sediment
+    (rigid: nothing in a still bed yields, so every sediment particle stays held)."""
+    over = [f"water_layer.depth={water_depth}", f"sediment.unyielded={unyielded}"]
+    sim0 = Simulation(load_scene("settled_bed", over))
     dp = sim0.model.dp
     top0 = surface_profile(sim0.p, dp, 0.5)
-    sim, rec, _ = run_scene("settled_bed", [f"water_layer.depth={water_depth}"])
+    sim, rec, _ = run_scene("settled_bed", over)
     p = sim.p
     assert np.abs(surface_profile(p, dp, 0.5) - top0).max() < 0.25 * dp
     z_top = sim.scene.get("sediment_layer.thickness")
@@ -79,18 +82,8 @@ def test_settled_bed_stays_and_carries_buoyant_weight(water_depth):
     assert series(rec, "n_suspended").max() == 0
     assert np.nanmax(np.abs(np.asarray(rec.profiles["scour_depth"]))) < 0.25 * dp
     assert series(rec, "deep_bed_displacement").max() < 0.05 * dp  # no creep when still
-
-
-def test_rigid_unyielded_settled_bed_is_held_and_carries_buoyant_weight():
-    """sediment.unyielded = rigid: nothing in a still bed yields (every sediment particle
-    held throughout), and p' is the buoyant weight within 10 % below the top two layers."""
-    sim, rec, _ = run_scene("settled_bed", ["sediment.unyielded=rigid"])
-    s = sediment(sim.p)
-    assert np.all(series(rec, "n_held") == s.sum())
-    z_top = sim.scene.get("sediment_layer.thickness")
-    expected = (sim.model.rho0[SEDIMENT] - 1000.0) * 9.81 * (z_top - sim.p.z[s])
-    deep = (z_top - sim.p.z[s]) > 2 * sim.model.dp
-    assert np.abs(sim.p.p_eff[s][deep] / expected[deep] - 1.0).max() < 0.10
+    held = series(rec, "n_held")
+    assert np.all(held == (s.sum() if unyielded == "rigid" else 0))
 
 
 def test_dry_bed_effective_pressure_is_total_pressure():
@@ -117,11 +110,12 @@ def face_angle(p, dp, height, crest):
 
 
 def test_submerged_slope_steeper_than_friction_angle_fails_and_flattens():
-    """Case 6 (failing half), default mu0 = 1000 mu_B: at phi + 15 deg the face fails
-    and flattens to the friction angle within 1 s (face angle at 1 s within 5 deg of
-    phi or gentler; measured 31 deg at dp = 0.01 and 26 deg at dp = 0.005)."""
+    """Case 6 (failing half), viscous unyielded material, default mu0 = 1000 mu_B: at
+    phi + 15 deg the face fails and flattens to the friction angle within 1 s (face angle
+    at 1 s within 5 deg of phi or gentler; measured 31 deg at dp = 0.01 and 26 deg at
+    dp = 0.005)."""
     phi = 31.0
-    over = [f"slope.angle_deg={phi + 15}"]
+    over = [f"slope.angle_deg={phi + 15}", "sediment.unyielded=viscous"]
     sim, rec, _ = run_scene("submerged_slope", over, dp=0.01)
     height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
     assert sim.scene.get("sediment.friction_angle_deg") == phi
@@ -189,14 +183,15 @@ def test_submerged_slope_gentler_than_friction_angle_stands_with_stiff_plateau()
     """Case 6 (standing half), viscous unyielded material: the Cross plateau mu0 sets the
     creep (rate ~ tau / mu0): with mu0 = 10^4 mu_B the slope stands (with the default
     1000 mu_B it creeps about 1.7 dp in 1 s: the xfail below)."""
-    moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.mu0_factor=10000"])
+    moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.mu0_factor=10000",
+                             "sediment.unyielded=viscous"])
     assert moved < 0.5 * 0.01
 
 
 @pytest.mark.xfail(strict=True, reason="regularised unyielded material creeps at ~tau/mu0: "
                    "with mu0 = 1000 mu_B the phi - 10 deg slope moves ~1.7 dp in 1 s")
-def test_submerged_slope_gentler_stands_with_default_mu0():
-    moved, _ = _slope_moved(["slope.angle_deg=21"])
+def test_submerged_slope_gentler_stands_with_viscous_unyielded_default_mu0():
+    moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.unyielded=viscous"])
     assert moved < 0.5 * 0.01
 
 

@@ -9,6 +9,7 @@ import subprocess
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 import xarray as xr
 from conftest import ROOT
@@ -53,8 +54,8 @@ def test_study_dataset_has_dimensions_and_provenance(finished):
     assert ds.max_scour_depth.dims == ("apron_length", "barrier_height")
     for key in ("solver_version", "git_commit", "config_sha256", "history", "Conventions"):
         assert key in ds.attrs
-    # the sediment model is part of the provenance (study_case: the default treatment)
-    assert ds.attrs["sediment.unyielded"] == "viscous"
+    # the sediment model is part of the provenance (study_case holds unyielded bed rigid)
+    assert ds.attrs["sediment.unyielded"] == "rigid"
     assert ds.attrs["sediment.material"] == "pvc"
     for name, var in ds.variables.items():
         assert "units" in var.attrs, name
@@ -89,6 +90,40 @@ def test_catalogue_has_one_row_per_run(finished):
     for col in ("apron_length", "barrier_height", "dp", "particles", "steps", "wall_time_s",
                 "max_scour_depth", "solver_version"):
         assert col in cat
+
+
+TINY_LADDER = """
+convergence:
+  cases: [[500, 0]]
+  dp_um: [25000, 20000, 12500]
+  profile_time: 0.3
+  formal_order: 2.0
+  knobs: {case: [500, 0], dp_um: 25000, cfl: [0.2, 0.3], coefsound: [20]}
+"""
+
+
+def test_convergence_target_on_a_tiny_ladder(finished):
+    """`snakemake convergence` end to end on a three-level ladder of 0.3 s runs: one table
+    row per level with its cost, the order/GCI row, the knob table, and the figures."""
+    (finished / "params" / "conv_test.yaml").write_text(TINY_LADDER)
+    r = snakemake(finished, "convergence", "--cores", "2", *TEST_CONFIG,
+                  "params/conv_test.yaml")
+    assert r.returncode == 0, r.stderr[-3000:]
+    res = finished / "results"
+    with xr.open_dataset(res / "convergence.nc") as ds:
+        assert list(ds.dp.values) == [0.0125, 0.02, 0.025]
+        assert np.all(ds.wall_time_s.values > 0) and np.all(ds.steps.values > 0)
+        assert float(ds.bed_l2_from_finest.sel(case="L500_H0", dp=0.0125)) == 0.0
+    gci = pd.read_csv(res / "convergence_gci.csv")
+    assert list(gci.case) == ["L500_H0"] and gci.finest_dp[0] == 0.0125
+    # at 0.3 s the surge has not yet scoured the bed (S = 0 on every level: 'converged');
+    # the order and GCI arithmetic is tested on manufactured sequences in test_convergence
+    assert gci.kind[0] in ("monotone", "oscillatory", "divergent", "converged")
+    assert np.isfinite(gci.uncertainty[0]) or gci.kind[0] == "divergent"
+    assert len(pd.read_csv(res / "knobs.csv")) == 2
+    for name in ("convergence_cost_vs_error", "fig8_scour_vs_barrier_height_gci",
+                 "fig9_scour_vs_apron_length_gci"):
+        assert (res / "figures" / f"{name}.png").stat().st_size > 10_000
 
 
 def test_nothing_to_redo_then_only_the_new_case(finished):

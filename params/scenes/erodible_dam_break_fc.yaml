@@ -12,7 +12,9 @@ parameters:
   bed_layer: {thickness: 0.06}
   reservoir: {length: 0.5, depth: 0.2}
 tank: {length: 2.0, height: bed_layer.thickness + reservoir.depth + 0.14}
-sediment: {material: pvc}
+# unyielded bed held rigid (solver/rheology.py): it meets PHYSICS.md case 6 and keeps
+# the bed outside the scour zone still; the regularised mu0 plateau creeps (viscous)
+sediment: {material: pvc, unyielded: rigid}
 fluid:
   reservoir: {phase: water, x: [0.0, reservoir.length],
               z: [bed_layer.thickness, bed_layer.thickness + reservoir.depth]}

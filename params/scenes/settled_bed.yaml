@@ -7,7 +7,9 @@ parameters:
   sediment_layer: {thickness: 0.10}
   water_layer: {depth: 0.25}
 tank: {length: 0.5, height: sediment_layer.thickness + water_layer.depth + 0.05}
-sediment: {material: pvc}
+# unyielded bed held rigid (solver/rheology.py): it meets PHYSICS.md case 6 and keeps
+# the bed outside the scour zone still; the regularised mu0 plateau creeps (viscous)
+sediment: {material: pvc, unyielded: rigid}
 fluid:
   water: {phase: water, x: [0.0, tank.length],
           z: [sediment_layer.thickness, sediment_layer.thickness + water_layer.depth]}

@@ -8,7 +8,9 @@ parameters:
   slope: {angle_deg: 21.0, height: 0.08, crest: 0.05}
   water_layer: {depth: 0.15}
 tank: {length: 0.6, height: water_layer.depth + 0.05}
-sediment: {material: pvc}
+# unyielded bed held rigid (solver/rheology.py): it meets PHYSICS.md case 6 and keeps
+# the bed outside the scour zone still; the regularised mu0 plateau creeps (viscous)
+sediment: {material: pvc, unyielded: rigid}
 fluid:
   water: {phase: water, x: [0.0, tank.length], z: [0.0, water_layer.depth]}
   wedge:

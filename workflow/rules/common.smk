@@ -12,6 +12,14 @@ if GRID.duplicated().any():
 CASES = {f"L{r.apron_length_mm}_H{r.barrier_height_mm}": r for r in GRID.itertuples()}
 
 
+def scene_file(scene):
+    """Path of a scene given as a file or as a name under params/scenes/ (as the solver)."""
+    return scene if scene.endswith((".yaml", ".yml")) else f"params/scenes/{scene}.yaml"
+
+
+# every run reads these: editing either reruns the cases that depend on them
+SCENE_INPUTS = {"scene": scene_file(config["scene"]), "materials": "params/materials.yaml"}
+
 wildcard_constraints:
     case=r"L\d+_H\d+",
     dp_um=r"\d+",

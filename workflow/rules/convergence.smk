@@ -1,5 +1,7 @@
 rule ladder_run:
     """One level of the resolution ladder."""
+    input:
+        **SCENE_INPUTS,
     output:
         run="results/convergence/ladder/{case}_dp{dp_um}/run.nc",
         resolved="results/convergence/ladder/{case}_dp{dp_um}/scene.resolved.yaml",
@@ -24,6 +26,8 @@ rule ladder_run:
 
 rule knob_run:
     """One setting of the time-step safety factor (CFL x 100) and sound-speed factor."""
+    input:
+        **SCENE_INPUTS,
     output:
         "results/convergence/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}/summary.json",
     params:
@@ -63,6 +67,7 @@ rule convergence_tables:
         ladder=ladder_runs(),
         knobs=knob_runs(),
         profile_time=config["convergence"]["profile_time"],
+        formal_order=config["convergence"]["formal_order"],
     conda:
         "../envs/sph.yaml"
     log:

@@ -1,5 +1,7 @@
 rule simulate:
     """One SPH run of the study scene for one (apron length, barrier height)."""
+    input:
+        **SCENE_INPUTS,
     output:
         run="results/runs/{case}/run.nc",
         resolved="results/runs/{case}/scene.resolved.yaml",

@@ -38,6 +38,7 @@ properties:
         items: {type: integer, minimum: 500}
         minItems: 3
       profile_time: {type: number, minimum: 0}
+      formal_order: {type: number, exclusiveMinimum: 0}
       knobs:
         type: object
         properties:
@@ -46,7 +47,7 @@ properties:
           cfl: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.4}}
           coefsound: {type: array, items: {type: number, exclusiveMinimum: 0}}
         required: [case, dp_um, cfl, coefsound]
-    required: [cases, dp_um, profile_time, knobs]
+    required: [cases, dp_um, profile_time, formal_order, knobs]
 required: [scene, grid, dp, t_end, output_interval, analysis_window, profile_time,
            snapshot_times, threads_per_case, resources]
 additionalProperties: false
