@@ -25,6 +25,9 @@ convergence:
   # formal order of the SPH discretisation (Wendland C2 kernel, fixed h/dp) for the GCI's
   # factor-of-safety method (solver/convergence.py)
   formal_order: 2.0
+  # m downstream of the apron end over which bed_l2_scour_zone compares the bed profiles
+  # (the scour hole, short of the end-wall run-up)
+  scour_reach: 1.0
   knobs:
     case: [500, 25]
     dp_um: 12500

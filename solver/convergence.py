@@ -86,15 +86,18 @@ def spread_uncertainty(value, levels):
     return float(np.max(np.abs(np.asarray(levels, dtype=float) - value)))
 
 
-def ladder_table(runs, profile_time):
+def ladder_table(runs, profile_time, scour_reach=None):
     """runs: iterable of (case, dp, path). One row per run with cost and results, and the
-    L2 difference of the bed profile at profile_time from the finest run of the case."""
+    RMS difference of the bed profile at profile_time from the finest run of the case:
+    over the whole erodible reach, and (scour_reach given, m) over the scour zone only,
+    from the apron end (dam.x + apron.length) scour_reach downstream; the whole reach
+    includes sediment thrown up at the end wall, which the bed profile counts as bed."""
     rows = []
     profiles = {}
     for case, dp, path in runs:
         with xr.open_dataset(path) as ds:
             hist = ds["max_scour_depth"]
-            k = int(hist.fillna(-np.inf).argmax())
+            k = int(np.argmax(hist.fillna(-np.inf).values))
             prof = ds["bed_elevation"].sel(time=profile_time, method="nearest")
             profiles[(case, dp)] = prof.to_series().dropna()
             rows.append({"case": case, "dp": dp, "particles": int(ds.attrs["n_particles"]),
@@ -105,17 +108,24 @@ def ladder_table(runs, profile_time):
                          "max_scour_time": float(ds.time[k]),
                          "max_scour_x": float(ds["max_scour_x"][k]),
                          "eroded_area": float(ds["eroded_area"].sel(time=profile_time,
-                                                                    method="nearest"))})
+                                                                    method="nearest")),
+                         "apron_end": float(ds.attrs["dam.x"] + ds.attrs["apron.length"])})
     table = pd.DataFrame(rows).sort_values(["case", "dp"]).reset_index(drop=True)
-    l2 = []
+    l2, l2_zone = [], []
     for _, row in table.iterrows():
         finest = table[table.case == row.case].dp.min()
         fine = profiles[(row.case, finest)]
         mine = profiles[(row.case, row.dp)]
-        on_fine = np.interp(fine.index.values, mine.index.values, mine.values)
-        l2.append(float(np.sqrt(np.mean((on_fine - fine.values) ** 2))))
+        diff = np.interp(fine.index.values, mine.index.values, mine.values) - fine.values
+        l2.append(float(np.sqrt(np.mean(diff**2))))
+        if scour_reach is not None:
+            x = fine.index.values
+            zone = (x >= row.apron_end) & (x <= row.apron_end + scour_reach)
+            l2_zone.append(float(np.sqrt(np.mean(diff[zone] ** 2))) if zone.any() else np.nan)
     table["bed_l2_from_finest"] = l2
-    return table
+    if scour_reach is not None:
+        table["bed_l2_scour_zone"] = l2_zone
+    return table.drop(columns="apron_end")
 
 
 def gci_table(table, formal_order=None):

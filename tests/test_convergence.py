@@ -1,11 +1,13 @@
-"""GCI / observed order against manufactured sequences with known order."""
+"""GCI / observed order against manufactured sequences with known order; the ladder table
+on synthetic runs."""
 
 import math
 
 import numpy as np
 import pytest
+import xarray as xr
 
-from solver.convergence import coarse_uncertainty, observed_order, spread_uncertainty
+from solver.convergence import coarse_uncertainty, ladder_table, observed_order, spread_uncertainty
 
 
 @pytest.mark.parametrize("p_true", [1.0, 2.0, 1.5])
@@ -85,3 +87,36 @@ def test_very_high_observed_order_does_not_buy_a_vanishing_gci():
     expected = 3.0 * abs((0.0350 - 0.0351) / 0.0351) / (1.25**2 - 1.0)
     assert limited["gci"] == pytest.approx(expected, rel=1e-9)
     assert limited["gci"] > 10 * plain["gci"]
+
+
+def _fake_run(path, bump_at):
+    """A minimal run.nc: a flat bed with a 5 cm mound at x = bump_at (None: no mound)."""
+    x = np.arange(1.5025, 3.0, 0.005)
+    t = np.array([0.0, 1.8])
+    bed = np.full((2, x.size), 0.1)
+    if bump_at is not None:
+        bed[1, np.abs(x - bump_at) < 0.05] += 0.05
+    ds = xr.Dataset({"bed_elevation": (("time", "x"), bed),
+                     "max_scour_depth": ("time", [0.0, 0.01]),
+                     "max_scour_x": ("time", [1.6, 1.6]),
+                     "eroded_area": ("time", [0.0, 0.001])},
+                    coords={"time": t, "x": x},
+                    attrs={"n_particles": 10, "n_steps": 5, "wall_time_s": 1.0,
+                           "dam.x": 1.0, "apron.length": 0.5})
+    ds.to_netcdf(path)
+    return path
+
+
+def test_scour_zone_l2_sees_only_the_scour_zone(tmp_path):
+    """Bed-profile RMS differences from the finest run: a mound near the end wall (x = 2.8,
+    beyond apron end + 1 m = 2.5) counts over the whole reach but not in the scour zone; a
+    mound in the zone (x = 1.8) counts in both, more in the shorter window."""
+    fine = _fake_run(tmp_path / "fine.nc", None)
+    wall = _fake_run(tmp_path / "wall.nc", 2.8)
+    zone = _fake_run(tmp_path / "zone.nc", 1.8)
+    table = ladder_table([("A", 0.005, fine), ("A", 0.01, wall),
+                          ("B", 0.005, fine), ("B", 0.01, zone)], 1.8, scour_reach=1.0)
+    a, b = (table[(table.case == c) & (table.dp == 0.01)].iloc[0] for c in "AB")
+    assert a.bed_l2_from_finest > 0.005 and a.bed_l2_scour_zone == 0.0
+    assert b.bed_l2_scour_zone > b.bed_l2_from_finest > 0.005
+    assert np.all(table[table.dp == 0.005][["bed_l2_from_finest", "bed_l2_scour_zone"]] == 0)

@@ -98,6 +98,7 @@ convergence:
   dp_um: [25000, 20000, 12500]
   profile_time: 0.3
   formal_order: 2.0
+  scour_reach: 1.0
   knobs: {case: [500, 0], dp_um: 25000, cfl: [0.2, 0.3], coefsound: [20]}
 """
 
@@ -113,7 +114,9 @@ def test_convergence_target_on_a_tiny_ladder(finished):
     with xr.open_dataset(res / "convergence.nc") as ds:
         assert list(ds.dp.values) == [0.0125, 0.02, 0.025]
         assert np.all(ds.wall_time_s.values > 0) and np.all(ds.steps.values > 0)
-        assert float(ds.bed_l2_from_finest.sel(case="L500_H0", dp=0.0125)) == 0.0
+        for name in ("bed_l2_from_finest", "bed_l2_scour_zone"):
+            assert float(ds[name].sel(case="L500_H0", dp=0.0125)) == 0.0
+            assert np.all(np.isfinite(ds[name].values))
     gci = pd.read_csv(res / "convergence_gci.csv")
     assert list(gci.case) == ["L500_H0"] and gci.finest_dp[0] == 0.0125
     # at 0.3 s the surge has not yet scoured the bed (S = 0 on every level: 'converged');

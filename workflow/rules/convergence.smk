@@ -68,6 +68,7 @@ rule convergence_tables:
         knobs=knob_runs(),
         profile_time=config["convergence"]["profile_time"],
         formal_order=config["convergence"]["formal_order"],
+        scour_reach=config["convergence"]["scour_reach"],
     conda:
         "../envs/sph.yaml"
     log:

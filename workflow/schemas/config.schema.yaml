@@ -39,6 +39,7 @@ properties:
         minItems: 3
       profile_time: {type: number, minimum: 0}
       formal_order: {type: number, exclusiveMinimum: 0}
+      scour_reach: {type: number, exclusiveMinimum: 0}
       knobs:
         type: object
         properties:
@@ -47,7 +48,7 @@ properties:
           cfl: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.4}}
           coefsound: {type: array, items: {type: number, exclusiveMinimum: 0}}
         required: [case, dp_um, cfl, coefsound]
-    required: [cases, dp_um, profile_time, formal_order, knobs]
+    required: [cases, dp_um, profile_time, formal_order, scour_reach, knobs]
 required: [scene, grid, dp, t_end, output_interval, analysis_window, profile_time,
            snapshot_times, threads_per_case, resources]
 additionalProperties: false

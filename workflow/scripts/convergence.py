@@ -17,14 +17,15 @@ sm = snakemake  # noqa: F821
 sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
 runs = [(c, d / 1e6, p) for (c, d), p in zip(sm.params.ladder, sm.input.ladder,
                                                 strict=True)]
-table = ladder_table(runs, sm.params.profile_time)
+table = ladder_table(runs, sm.params.profile_time, sm.params.scour_reach)
 table.to_csv(sm.output.ladder, index=False)
 gci = gci_table(table, sm.params.formal_order)
 gci.to_csv(sm.output.gci, index=False)
 ds = xr.Dataset.from_dataframe(table.set_index(["case", "dp"]))
 units = {"particles": "1", "steps": "1", "wall_time_s": "s", "peak_rss_mb": "MB",
          "max_scour_depth": "m", "max_scour_time": "s", "max_scour_x": "m",
-         "eroded_area": "m2", "bed_l2_from_finest": "m", "dp": "m"}
+         "eroded_area": "m2", "bed_l2_from_finest": "m", "bed_l2_scour_zone": "m",
+         "dp": "m"}
 for name, u in units.items():
     if name in ds.variables:
         ds[name].attrs["units"] = u
