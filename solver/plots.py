@@ -114,6 +114,11 @@ def fig7(ds, t, out):
     plt.close(fig)
 
 
+def _on_axis(value, along):
+    """A coordinate in the unit of its axis: barrier heights in mm, apron lengths in m."""
+    return value * 1000 if along == "barrier_height" else value
+
+
 def _scour_lines(ds, out, along, over, best, refined=None):
     """refined: optional rows (apron_length, barrier_height, max_scour_depth,
     uncertainty, dp) of a finer resolution, drawn as open diamonds with their bars."""
@@ -121,7 +126,7 @@ def _scour_lines(ds, out, along, over, best, refined=None):
     fig, ax = plt.subplots(figsize=(6, 4))
     for value, group in table.groupby(over):
         group = group.sort_values(along)
-        x = group[along] * 1000 if along == "barrier_height" else group[along]
+        x = _on_axis(group[along], along)
         y = group["max_scour_depth"] * 1000
         yerr = group.get("max_scour_depth_uncertainty")
         label = (f"L = {value:.2f} m" if over == "apron_length"
@@ -131,13 +136,13 @@ def _scour_lines(ds, out, along, over, best, refined=None):
         else:
             ax.plot(x, y, marker="o", label=label)
     if refined is not None and len(refined):
-        rx = refined[along] * (1000 if along == "barrier_height" else 1)
+        rx = _on_axis(refined[along], along)
         dps = ", ".join(f"{d * 1000:g}" for d in sorted(set(refined["dp"])))
         ax.errorbar(rx, refined["max_scour_depth"] * 1000,
                     yerr=refined["uncertainty"] * 1000, fmt="D", mfc="none", color="k",
                     capsize=3, label=f"ladder, finest dp = {dps} mm (GCI)")
-    bx = best[along] * 1000 if along == "barrier_height" else best[along]
-    ax.plot(bx, best["max_scour_depth"] * 1000, "k*", ms=14, label="optimum")
+    ax.plot(_on_axis(best[along], along), best["max_scour_depth"] * 1000, "k*", ms=14,
+            label="optimum")
     ax.set_xlabel("barrier height H [mm]" if along == "barrier_height" else "apron length L [m]")
     ax.set_ylabel("maximum scour depth [mm]")
     ax.grid(alpha=0.3)

@@ -1,5 +1,9 @@
+import os
+
 import pandas as pd
 from snakemake.utils import validate
+
+from solver.scene import MATERIALS_FILE, resolve_path
 
 validate(config, "../schemas/config.schema.yaml")
 
@@ -12,13 +16,9 @@ if GRID.duplicated().any():
 CASES = {f"L{r.apron_length_mm}_H{r.barrier_height_mm}": r for r in GRID.itertuples()}
 
 
-def scene_file(scene):
-    """Path of a scene given as a file or as a name under params/scenes/ (as the solver)."""
-    return scene if scene.endswith((".yaml", ".yml")) else f"params/scenes/{scene}.yaml"
-
-
-# every run reads these: editing either reruns the cases that depend on them
-SCENE_INPUTS = {"scene": scene_file(config["scene"]), "materials": "params/materials.yaml"}
+# the files every run reads, as the solver finds them: editing either reruns the cases
+SCENE_INPUTS = {"scene": os.path.relpath(resolve_path(config["scene"])),
+                "materials": os.path.relpath(MATERIALS_FILE)}
 
 wildcard_constraints:
     case=r"L\d+_H\d+",
