@@ -4,6 +4,7 @@ channels: [conda-forge, bioconda]
 dependencies:
   - python>=3.11
   - numba>=0.59
+  - llvmlite
   - numpy>=1.26
   - pandas>=2.0
   - xarray>=2024.1

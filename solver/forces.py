@@ -1,9 +1,20 @@
 """The particle interaction loop: continuity (S3) with delta-SPH (S4), momentum (S5).
 
 Gather form: `prange` over the particle a being updated; each a reads its neighbours b
-and writes only its own entries, so there are no races. One pass per force evaluation
-also accumulates the velocity gradient of a, from which the SPS stress (and, for
-sediment, the rheology) of the *next* evaluation is computed, as DualSPHysics does.
+(from the step's neighbour list, solver/neighbours.py) and writes only its own entries,
+so there are no races. One pass per force evaluation also accumulates the velocity
+gradient of a, from which the SPS stress (and, for sediment, the rheology) of the *next*
+evaluation is computed, as DualSPHysics does.
+
+Vectorised: the loop over a's neighbours has no branch (every choice is a select), no
+division check (error_model="numpy") and no float max (the time-step signal is reduced
+as the integer bits of a non-negative float, which order the same way), so LLVM runs it
+over 4 neighbours at a time (AVX2); per-particle quantities the pairs need (V_b, tau_b/rho_b^2,
+the velocity and viscosity a neighbour shows) are gathered once per evaluation
+(`gather_fields`). The vectorised sums are 1.5x faster than the same sums with branches
+(dp = 0.01, one thread); with the neighbour list, a whole step of study_case at dp =
+0.005 (t = 1 s) takes 13.3 ms on one thread, against 25.3 ms with the former branchy
+loop that searched the cells in both evaluations.
 
 Viscous term (choice (i) of PHYSICS.md section 4, the Morris / Lo & Shao operator):
     sum_b m_b (mu_a + mu_b) / (rho_a rho_b) * (r_ab . grad W) / (r^2 + eta^2) * u_ab,
@@ -22,21 +33,27 @@ at D = 20 dp). The ghost velocity is gathered by the wall particles in the same 
 and used one evaluation later (double-buffered: no array is read and written in one
 parallel loop).
 
-The loop is compiled with fastmath (28 % faster at dp = 0.005): it checks nothing for
-NaN itself; the state guard (integrator.check_state, compiled without fastmath) does.
+The loop is compiled with fastmath (28 % faster at dp = 0.005, and needed to vectorise
+the sums): it checks nothing for NaN itself; the state guard (integrator.check_state,
+compiled without fastmath) does. A pair at r = 0 (two particles on one spot) contributes
+nothing instead of a NaN.
 The regulariser eta^2 of the viscous term defaults to 0 (physics.viscous_eta2_factor):
 for the Wendland kernel r.gradW/r^2 = (1/r) dW/dr is finite at r = 0, so eta only
 biases the operator; with eta^2 = 0.01 h^2 the discrete Laplacian of a parabola on the
 lattice is 2 % low and the Poiseuille profile 2.8 % fast (0.8 % with eta = 0).
+Artificial viscosity (water, physics.viscosity = artificial) replaces the laminar term:
+Pi_ab = -alpha c0 mu_ab / rho_ab for approaching pairs, mu_ab = h u_ab.r_ab / (r^2 + eta^2).
 SPS (Dalrymple & Rogers 2006): + sum_b m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad W.
 """
 
 import math
 from typing import NamedTuple
 
-from numba import njit, prange
+from llvmlite import ir
+from numba import njit, prange, types
+from numba.extending import intrinsic
 
-from .cells import cell_of, cell_run, min_image
+from .cells import min_image
 
 
 class ForceParams(NamedTuple):
@@ -59,6 +76,32 @@ class ForceParams(NamedTuple):
     track_fraction: bool  # False in scenes without sediment (nothing is gathered)
 
 
+@intrinsic
+def float_bits(typingctx, value):
+    """The IEEE-754 bits of a float64 as an int64: for non-negative floats they order as
+    the floats do, and an integer max is a reduction LLVM vectorises (a float max is not)."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.IntType(64))
+    return types.int64(types.float64), codegen
+
+
+@intrinsic
+def bits_float(typingctx, bits):
+    """Inverse of float_bits."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.DoubleType())
+    return types.float64(types.int64), codegen
+
+
+@njit(cache=True)
+def max_nonnegative(values):
+    """max of non-negative floats through their bits (tests float_bits against max)."""
+    bits = 0
+    for v in values:
+        bits = max(bits, float_bits(v))
+    return bits_float(bits)
+
+
 @njit(cache=True)
 def hydrostatic_density_difference(dz, rho0, gamma, g_abs, c0):
     """Delta rho^H_ba = rho0 [(1 + rho0 |g| dz / B)^(1/gamma) - 1], dz = z_a - z_b.
@@ -72,41 +115,103 @@ def hydrostatic_density_difference(dz, rho0, gamma, g_abs, c0):
     return rho0 * s * ig * (1.0 + s * (ig - 1.0) * (0.5 + s * (ig - 2.0) / 6.0))
 
 
-@njit(parallel=True, cache=True, fastmath=True)
-def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
-             tau_xx, tau_xz, tau_zz, rho0_phase,
-             ghost_vx, ghost_vz, cell_start, grid, prm,
-             drho, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out, ghost_vz_out, cv,
-             frozen):
-    """One force evaluation; writes drho/dt, acceleration, velocity gradient,
-    max_b |h u_ab.r_ab/(r^2+eta^2)| (for the time step) of every particle, and the
+@njit(parallel=True, cache=True)
+def gather_fields(rho, mass, vx, vz, ghost_vx, ghost_vz, mu, tau_xx, tau_xz, tau_zz,
+                  phase, is_fluid, frozen, vol, kind, mu_seen, seen_vx, seen_vz,
+                  sxx, sxz, szz):
+    """What a particle shows its neighbours in one evaluation: V = m / rho; its phase, or
+    -1 for a boundary particle (kind); the viscosity a neighbour pairs with, or -1 where
+    the neighbour must take its own (a wall, a held sediment particle); the velocity of
+    the viscous term and the velocity gradient (the no-slip ghost velocity for a wall);
+    tau / rho^2 of the SPS stress."""
+    for b in prange(rho.shape[0]):
+        inv = 1.0 / rho[b]
+        vol[b] = mass[b] * inv
+        fluid = is_fluid[b]
+        kind[b] = phase[b] if fluid else -1.0
+        mu_seen[b] = mu[b] if fluid and not frozen[b] else -1.0
+        seen_vx[b] = vx[b] if fluid else ghost_vx[b]
+        seen_vz[b] = vz[b] if fluid else ghost_vz[b]
+        sxx[b] = tau_xx[b] * inv * inv
+        sxz[b] = tau_xz[b] * inv * inv
+        szz[b] = tau_zz[b] * inv * inv
+
+
+@njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
+def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
+             sxx, sxz, szz, rho0_phase, table, count, grid, prm,
+             drho, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out, ghost_vz_out, cv):
+    """One force evaluation over the neighbour list (table, count); writes drho/dt,
+    acceleration, velocity gradient, max_b |h u_ab.r_ab/(r^2+eta^2)| (for the time step)
+    of every particle, the no-slip ghost velocity of every boundary particle and the
     sediment volume fraction c_v = sum_sed V_b W_ab / sum_fluid V_b W_ab of sediment."""
     n = x.shape[0]
     h = prm.h
-    fac0 = -5.0 * prm.alpha / (h * h)
+    alpha = prm.alpha
+    fac0 = -5.0 * alpha / (h * h)
     inv_h = 1.0 / h
+    support2 = prm.support2
+    period = grid.period
+    inv_period = grid.inv_period
     g_abs = abs(prm.gravity_z)
+    hydrostatic = 1.0 if prm.hydrostatic_correction else 0.0
     for a in prange(n):
         xa = x[a]
         za = z[a]
         vxa = vx[a]
         vza = vz[a]
         rhoa = rho[a]
+        m = count[a]
+        cont = 0.0
+        if kind[a] < 0.0:
+            # a boundary particle evolves its density and gathers the fluid velocity
+            # around it for the no-slip ghost velocity (its list holds fluid only)
+            w_sum = 0.0
+            wu_sum = 0.0
+            ww_sum = 0.0
+            for k in range(m):
+                b = table[a, k]
+                dx = min_image(xa - x[b], period, inv_period)
+                dz = za - z[b]
+                r2 = dx * dx + dz * dz
+                q = math.sqrt(r2) * inv_h
+                t = 1.0 - 0.5 * q
+                t = t if r2 < support2 else 0.0
+                ub = seen_vx[b]  # = vx[b]: the list of a boundary particle holds fluid only
+                wb = seen_vz[b]
+                cont += vol[b] * fac0 * t * t * t * ((vxa - ub) * dx + (vza - wb) * dz)
+                w = alpha * t * t * t * t * (2.0 * q + 1.0)
+                w_sum += w
+                wu_sum += w * ub
+                ww_sum += w * wb
+            drho[a] = rhoa * cont
+            ax[a] = 0.0
+            az[a] = 0.0
+            ghost_vx_out[a] = -wu_sum / w_sum if w_sum > 0.0 else 0.0
+            ghost_vz_out[a] = -ww_sum / w_sum if w_sum > 0.0 else 0.0
+            gxx[a] = 0.0
+            gxz[a] = 0.0
+            gzx[a] = 0.0
+            gzz[a] = 0.0
+            visc_signal[a] = 0.0
+            cv[a] = 0.0
+            continue
         pa = press[a]
-        fluid_a = is_fluid[a]
-        ph = phase[a]
+        ka = kind[a]
+        ph = int(ka)
         mua = mu[a]
-        txa = tau_xx[a] / (rhoa * rhoa)
-        txza = tau_xz[a] / (rhoa * rhoa)
-        tza = tau_zz[a] / (rhoa * rhoa)
+        inv_rhoa = 1.0 / rhoa
+        txa = sxx[a]
+        txza = sxz[a]
+        tza = szz[a]
         rho0a = rho0_phase[ph]
         # artificial viscosity is a water option; sediment always uses its rheology
         laminar_a = prm.laminar or ph != 0
-        sed_a = prm.track_fraction and fluid_a and ph == prm.sediment_phase
-        w_self = prm.alpha * mass[a] / rhoa  # V_a W(0): c_v includes the particle itself
-        cv_all = w_self
-        cv_sed = w_self
-        cont = 0.0
+        lam = 1.0 if laminar_a else 0.0
+        av = 0.0 if laminar_a else prm.alpha_visc * prm.c0
+        sed_a = prm.track_fraction and ph == prm.sediment_phase
+        cv_all = alpha * vol[a]  # V_a W(0): c_v includes the particle itself
+        cv_sed = cv_all
         diff = 0.0
         fx = 0.0
         fz = 0.0
@@ -114,106 +219,73 @@ def interact(x, z, vx, vz, rho, press, mass, phase, is_fluid, mu,
         dudz = 0.0
         dwdx = 0.0
         dwdz = 0.0
-        sig = 0.0
-        w_sum = 0.0
-        wu_sum = 0.0
-        ww_sum = 0.0
-        cxa, cza = cell_of(xa, za, grid)
-        for cz in range(cza - 1, cza + 2):
-            if cz < 0 or cz >= grid.ncz:
-                continue
-            for s in range(3 if grid.periodic else 1):
-                j0, j1 = cell_run(cell_start, grid, cxa, cz, s)
-                for b in range(j0, j1):
-                    fluid_b = is_fluid[b]
-                    if not (fluid_a or fluid_b):
-                        continue  # boundary-boundary pairs do nothing
-                    dx = min_image(xa - x[b], grid)
-                    dz = za - z[b]
-                    r2 = dx * dx + dz * dz
-                    if r2 >= prm.support2 or b == a:
-                        continue
-                    q = math.sqrt(r2) * inv_h
-                    t = 1.0 - 0.5 * q
-                    f = fac0 * t * t * t  # grad_a W_ab = f * r_ab
-                    rhob = rho[b]
-                    volb = mass[b] / rhob
-                    dvx = vxa - vx[b]
-                    dvz = vza - vz[b]
-                    ur = dvx * dx + dvz * dz
-                    cont += volb * f * ur
-                    if not fluid_a:
-                        # a boundary particle evolves its density and gathers the
-                        # fluid velocity around it for the no-slip ghost velocity
-                        w = prm.alpha * t * t * t * t * (2.0 * q + 1.0)
-                        w_sum += w
-                        wu_sum += w * vx[b]
-                        ww_sum += w * vz[b]
-                        continue
-                    if sed_a and fluid_b:
-                        vw = volb * prm.alpha * t * t * t * t * (2.0 * q + 1.0)
-                        cv_all += vw
-                        if phase[b] == ph:
-                            cv_sed += vw
-                    if not fluid_b:  # no-slip wall: viscous terms see the ghost velocity
-                        dvx = vxa - ghost_vx[b]
-                        dvz = vza - ghost_vz[b]
-                        ur = dvx * dx + dvz * dz
-                    mu_ab = h * ur / (r2 + prm.eta2)
-                    sig = max(sig, abs(mu_ab))
-                    mb = mass[b]
-                    pf = mb * (pa + press[b]) / (rhoa * rhob)
-                    fx -= pf * f * dx
-                    fz -= pf * f * dz
-                    # velocity gradient du^i/dx^j = sum_b V_b (u_b - u_a)^i dW/dx^j
-                    dudx -= volb * dvx * f * dx
-                    dudz -= volb * dvx * f * dz
-                    dwdx -= volb * dvz * f * dx
-                    dwdz -= volb * dvz * f * dz
-                    if laminar_a:
-                        # a wall and a held (rigid unyielded) sediment particle take mu_a
-                        mub = mu[b] if fluid_b and not frozen[b] else mua
-                        if prm.harmonic_mean:  # 2 x the pair viscosity
-                            mu2 = 4.0 * mua * mub / (mua + mub)
-                        else:
-                            mu2 = mua + mub
-                        vf = mb * mu2 / (rhoa * rhob) * f * r2 / (r2 + prm.viscous_eta2)
-                        if not fluid_b:
-                            vf *= prm.wall_viscosity
-                        fx += vf * dvx
-                        fz += vf * dvz
-                    elif ur < 0.0:
-                        pi_ab = -prm.alpha_visc * prm.c0 * mu_ab / (0.5 * (rhoa + rhob))
-                        fx -= mb * pi_ab * f * dx
-                        fz -= mb * pi_ab * f * dz
-                    # SPS stress (zero arrays where SPS is off or b is a wall)
-                    rb2 = rhob * rhob
-                    sxx = txa + tau_xx[b] / rb2
-                    sxz = txza + tau_xz[b] / rb2
-                    szz = tza + tau_zz[b] / rb2
-                    fx += mb * f * (sxx * dx + sxz * dz)
-                    fz += mb * f * (sxz * dx + szz * dz)
-                    # delta-SPH within one phase only (S4), r_ba . grad_a W = -f r^2
-                    if fluid_b and phase[b] == ph and prm.delta_coef > 0.0:
-                        drh = rhob - rhoa
-                        if prm.hydrostatic_correction:
-                            drh -= hydrostatic_density_difference(
-                                dz, rho0a, prm.gamma, g_abs, prm.c0)
-                        diff -= volb * drh * f * r2 / (r2 + prm.eta2)
+        sig_bits = 0
+        for k in range(m):
+            b = table[a, k]
+            dx = min_image(xa - x[b], period, inv_period)
+            dz = za - z[b]
+            r2 = dx * dx + dz * dz
+            inside = (r2 < support2) & (r2 > 0.0)  # the list holds a skin beyond 2h
+            q = math.sqrt(r2) * inv_h
+            t = 1.0 - 0.5 * q
+            t = t if inside else 0.0
+            f = fac0 * t * t * t  # grad_a W_ab = f * r_ab
+            volb = vol[b]
+            rhob = rho[b]
+            kb = kind[b]
+            fluid_b = kb >= 0.0
+            ub = seen_vx[b]
+            wb = seen_vz[b]
+            # continuity sees a wall at rest; the viscous terms its no-slip ghost velocity
+            cont += volb * f * ((vxa - (ub if fluid_b else 0.0)) * dx
+                                + (vza - (wb if fluid_b else 0.0)) * dz)
+            same = kb == ka  # a fluid neighbour of a's own phase
+            vw = volb * alpha * t * t * t * t * (2.0 * q + 1.0)
+            cv_all += vw if fluid_b else 0.0
+            cv_sed += vw if same else 0.0
+            dvx = vxa - ub
+            dvz = vza - wb
+            ieta = 1.0 / (r2 + prm.eta2)
+            mu_ab = h * (dvx * dx + dvz * dz) * ieta
+            sig_bits = max(sig_bits, float_bits(abs(mu_ab) if inside else 0.0))
+            vr = volb * inv_rhoa * f  # m_b / (rho_a rho_b) * f
+            fx -= vr * (pa + press[b]) * dx
+            fz -= vr * (pa + press[b]) * dz
+            # velocity gradient du^i/dx^j = sum_b V_b (u_b - u_a)^i dW/dx^j
+            vf = volb * f
+            dudx -= vf * dvx * dx
+            dudz -= vf * dvx * dz
+            dwdx -= vf * dvz * dx
+            dwdz -= vf * dvz * dz
+            # a wall and a held (rigid unyielded) sediment particle take mu_a
+            mub = mu_seen[b] if mu_seen[b] >= 0.0 else mua
+            mu2 = 4.0 * mua * mub / (mua + mub) if prm.harmonic_mean else mua + mub
+            visc = lam * vr * mu2 * (1.0 if fluid_b else prm.wall_viscosity)
+            visc = visc * r2 / (r2 + prm.viscous_eta2) if prm.viscous_eta2 > 0.0 else visc
+            fx += visc * dvx
+            fz += visc * dvz
+            mf = volb * rhob * f  # m_b f
+            pi_ab = -av * min(mu_ab, 0.0) / (0.5 * (rhoa + rhob))
+            fx -= mf * pi_ab * dx
+            fz -= mf * pi_ab * dz
+            # SPS stress (zero where SPS is off, for sediment and for walls)
+            sx = txa + sxx[b]
+            sxz_ab = txza + sxz[b]
+            sz = tza + szz[b]
+            fx += mf * (sx * dx + sxz_ab * dz)
+            fz += mf * (sxz_ab * dx + sz * dz)
+            # delta-SPH within one phase only (S4), r_ba . grad_a W = -f r^2
+            drh = rhob - rhoa - hydrostatic * hydrostatic_density_difference(
+                dz, rho0a, prm.gamma, g_abs, prm.c0)
+            diff -= volb * drh * f * r2 * ieta if same else 0.0
         drho[a] = rhoa * cont + prm.delta_coef * diff
-        if fluid_a:
-            ax[a] = fx + prm.body_x
-            az[a] = fz + prm.gravity_z
-        else:
-            ax[a] = 0.0
-            az[a] = 0.0
-            ghost_vx_out[a] = -wu_sum / w_sum if w_sum > 0.0 else 0.0
-            ghost_vz_out[a] = -ww_sum / w_sum if w_sum > 0.0 else 0.0
+        ax[a] = fx + prm.body_x
+        az[a] = fz + prm.gravity_z
         gxx[a] = dudx
         gxz[a] = dudz
         gzx[a] = dwdx
         gzz[a] = dwdz
-        visc_signal[a] = sig
+        visc_signal[a] = bits_float(sig_bits)
         cv[a] = cv_sed / cv_all if sed_a else 0.0
 
 

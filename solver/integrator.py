@@ -93,6 +93,15 @@ def time_step_limits(ax, az, visc_signal, mu, nu_t, rho, is_fluid, frozen, h, c0
 
 
 @njit(cache=True)
+def max_speed(vx, vz):
+    """max |u| over all particles (walls and held sediment are at rest)."""
+    most = 0.0
+    for a in range(vx.shape[0]):
+        most = max(most, vx[a] * vx[a] + vz[a] * vz[a])
+    return math.sqrt(most)
+
+
+@njit(cache=True)
 def check_state(x, z, rho, phase, is_fluid, rho0_phase, lo, hi, max_error):
     """Index of the first particle that breaks a guard and why (0 = all fine):
     1 non-finite position, 2 density outside [lo, hi] rho0, 3 a fluid particle's

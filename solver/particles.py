@@ -1,8 +1,15 @@
 """Particle state as a structure of arrays, reordered by cell every step."""
 
 import numpy as np
+from numba import njit, prange
 
 from .eos import density
+
+
+@njit(parallel=True, cache=True)
+def _take(source, order, target):
+    for i in prange(order.shape[0]):
+        target[i] = source[order[i]]
 
 # arrays that carry state from step to step (permuted on every reorder)
 PERSISTENT_FLOAT = ("x", "z", "vx", "vz", "rho", "press", "mass", "mu",
@@ -11,6 +18,8 @@ PERSISTENT_OTHER = ("phase", "is_fluid", "pid", "frozen")
 # per-evaluation results and the start-of-step copies of the Symplectic scheme
 WORK = ("ghost_vx_out", "ghost_vz_out", "cv", "p_eff", "gamma_dot", "drho", "ax", "az",
         "gxx", "gxz", "gzx", "gzz", "visc_signal", "x_n", "z_n", "vx_n", "vz_n", "rho_n")
+# what a particle shows its neighbours in one force evaluation (forces.gather_fields)
+GATHERED = ("vol", "kind", "mu_seen", "seen_vx", "seen_vz", "sps_xx", "sps_xz", "sps_zz")
 
 
 class Particles:
@@ -36,12 +45,25 @@ class Particles:
         self.mu = model.mu[self.phase].astype(np.float64)
         for name in ("tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz"):
             setattr(self, name, np.zeros(n))
-        for name in WORK:
+        for name in WORK + GATHERED:
             setattr(self, name, np.zeros(n))
+        self._spare = {}  # the buffers `reorder` permutes into
 
     def reorder(self, order):
+        """Permute the persistent arrays into spare buffers of the same arrays and swap
+        (no allocation per step)."""
+        spare = self._spare
         for name in PERSISTENT_FLOAT + PERSISTENT_OTHER:
-            setattr(self, name, getattr(self, name)[order])
+            current = getattr(self, name)
+            target = spare.get(name)
+            if target is None or target.shape != current.shape:
+                target = np.empty_like(current)
+            _take(current, order, target)
+            spare[name] = current
+            setattr(self, name, target)
+
+    def gathered(self):
+        return tuple(getattr(self, name) for name in GATHERED)
 
     def swap_ghost(self):
         """The ghost velocities gathered in this evaluation serve the next one."""

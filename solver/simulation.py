@@ -9,10 +9,11 @@ from tqdm import tqdm
 
 from .cells import counting_sort, make_grid
 from .errors import StabilityError
-from .forces import interact, sps_stress
+from .forces import gather_fields, interact, sps_stress
 from .geometry import SEDIMENT, WATER, build
-from .integrator import check_state, corrector, predictor, time_step_limits
+from .integrator import check_state, corrector, max_speed, predictor, time_step_limits
 from .model import build_model
+from .neighbours import NeighbourList, search_radius
 from .particles import Particles
 from .rheology import column_tops, effective_pressure, hold_unyielded, sediment_viscosity
 
@@ -43,16 +44,23 @@ class Simulation:
         self.dt_max = 0.0
         self.criterion_counts = dict.fromkeys(CRITERIA, 0)
         self.max_mach = 0.0
+        self.speed = 0.0  # max|u| at the end of the last step (sets the list's skin)
+        self.neighbours = NeighbourList(self.p.n)
         self.mach_warned = False
         self.wall_time_s = 0.0
 
     # -- one step -------------------------------------------------------------
     def sort(self):
-        """Rebuild the cell list and reorder the particles by cell (every step)."""
-        p = self.p
-        self.grid = make_grid(p.x, p.z, 2.0 * self.model.h, self.periodic, 0.0, self.period)
-        order, self.cell_start = counting_sort(p.x, p.z, self.grid)
+        """Rebuild the cell list, reorder the particles by cell and list every particle's
+        neighbours for both evaluations of the step (every step)."""
+        p, m = self.p, self.model
+        # the skin covers the half-step motion at max|u|/c0 up to the warning level and
+        # beyond it (the list must hold every pair the predicted positions bring within 2h)
+        radius = search_radius(m.h, m.cfl, max(self.speed / m.c0, m.mach_warning))
+        self.grid = make_grid(p.x, p.z, radius, self.periodic, 0.0, self.period)
+        order, cell_start = counting_sort(p.x, p.z, self.grid)
         p.reorder(order)
+        self.neighbours.build(p.x, p.z, p.is_fluid, cell_start, self.grid, radius)
 
     def _column_floors(self):
         """The solid level under every column: the bottom of its lowest fluid particle at
@@ -66,12 +74,13 @@ class Simulation:
         return floor
 
     def evaluate(self):
-        p, m = self.p, self.model
-        interact(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.mass, p.phase, p.is_fluid, p.mu,
-                 p.tau_xx, p.tau_xz, p.tau_zz, m.rho0, p.ghost_vx, p.ghost_vz,
-                 self.cell_start, self.grid, m.forces,
+        p, m, nl = self.p, self.model, self.neighbours
+        gather_fields(p.rho, p.mass, p.vx, p.vz, p.ghost_vx, p.ghost_vz, p.mu,
+                      p.tau_xx, p.tau_xz, p.tau_zz, p.phase, p.is_fluid, p.frozen, *p.gathered())
+        interact(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.mu, *p.gathered(), m.rho0,
+                 nl.table, nl.count, self.grid, m.forces,
                  p.drho, p.ax, p.az, p.gxx, p.gxz, p.gzx, p.gzz, p.visc_signal,
-                 p.ghost_vx_out, p.ghost_vz_out, p.cv, p.frozen)
+                 p.ghost_vx_out, p.ghost_vz_out, p.cv)
         p.swap_ghost()
         if m.sps:
             sps_stress(p.gxx, p.gxz, p.gzx, p.gzz, p.rho, p.is_fluid, p.phase, WATER,
@@ -152,8 +161,8 @@ class Simulation:
                 msg = (f"density of {kind} particle {p.pid[a]} ({phase}) is "
                        f"{p.rho[a] / m.rho0[p.phase[a]]:.3f} x rho0, outside [{lo:g}, {hi:g}]")
             raise StabilityError(f"t = {self.t:.5f} s, step {self.steps}: {msg}")
-        speed = np.sqrt(p.vx * p.vx + p.vz * p.vz).max()
-        mach = speed / m.c0
+        self.speed = max_speed(p.vx, p.vz)
+        mach = self.speed / m.c0
         self.max_mach = max(self.max_mach, mach)
         if mach > m.mach_warning and not self.mach_warned:
             self.mach_warned = True
