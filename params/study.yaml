@@ -20,7 +20,7 @@ resources:
 # ladder uses 6.25 mm; levels with a barrier under two particles are skipped.
 convergence:
   cases: [[500, 25], [500, 0]]        # [apron length, barrier height] in mm
-  dp_um: [20000, 12500, 10000, 6250, 5000]   # 5 mm: 17-22 min a case on 2 threads
+  dp_um: [20000, 12500, 10000, 6250, 5000]   # 5 mm: 15-16 min a case (1 thread, 2 at a time)
   profile_time: 1.8
   # formal order of the SPH discretisation (Wendland C2 kernel, fixed h/dp) for the GCI's
   # factor-of-safety method (solver/convergence.py)

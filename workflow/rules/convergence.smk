@@ -10,7 +10,9 @@ rule ladder_run:
         dp=lambda w: int(w.dp_um) / 1e6,
         t_end=config["t_end"],
         overrides=case_sets,
-    threads: 2
+    # one thread a run, two runs at a time on 2 cores: the paper profile's mode (its
+    # 5 mm level is then the paper's per-case time)
+    threads: 1
     resources:
         mem_mb=2000,
         runtime=300,
@@ -36,7 +38,7 @@ rule knob_run:
         t_end=config["t_end"],
         overrides=lambda w: case_sets(w)
         + [f"physics.cfl={int(w.cfl) / 100}", f"physics.coefsound={w.cs}"],
-    threads: 2
+    threads: 1
     resources:
         mem_mb=1000,
         runtime=60,
