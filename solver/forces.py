@@ -103,6 +103,18 @@ def max_nonnegative(values):
 
 
 @njit(cache=True)
+def pair_geometry(xa, za, xb, zb, period, inv_period, inv_h, support2):
+    """(dx, dz, r^2, q, t = 1 - q/2) of a listed pair; t = 0 outside the support (the list
+    holds a skin beyond 2h) and for a pair on one spot, which then contributes nothing."""
+    dx = min_image(xa - xb, period, inv_period)
+    dz = za - zb
+    r2 = dx * dx + dz * dz
+    q = math.sqrt(r2) * inv_h
+    t = 1.0 - 0.5 * q
+    return dx, dz, r2, q, (t if (r2 < support2) & (r2 > 0.0) else 0.0)
+
+
+@njit(cache=True)
 def hydrostatic_density_difference(dz, rho0, gamma, g_abs, c0):
     """Delta rho^H_ba = rho0 [(1 + rho0 |g| dz / B)^(1/gamma) - 1], dz = z_a - z_b.
 
@@ -171,12 +183,8 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
             ww_sum = 0.0
             for k in range(m):
                 b = table[a, k]
-                dx = min_image(xa - x[b], period, inv_period)
-                dz = za - z[b]
-                r2 = dx * dx + dz * dz
-                q = math.sqrt(r2) * inv_h
-                t = 1.0 - 0.5 * q
-                t = t if r2 < support2 else 0.0
+                dx, dz, r2, q, t = pair_geometry(xa, za, x[b], z[b], period, inv_period,
+                                                 inv_h, support2)
                 ub = seen_vx[b]  # = vx[b]: the list of a boundary particle holds fluid only
                 wb = seen_vz[b]
                 cont += vol[b] * fac0 * t * t * t * ((vxa - ub) * dx + (vza - wb) * dz)
@@ -222,13 +230,9 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
         sig_bits = 0
         for k in range(m):
             b = table[a, k]
-            dx = min_image(xa - x[b], period, inv_period)
-            dz = za - z[b]
-            r2 = dx * dx + dz * dz
-            inside = (r2 < support2) & (r2 > 0.0)  # the list holds a skin beyond 2h
-            q = math.sqrt(r2) * inv_h
-            t = 1.0 - 0.5 * q
-            t = t if inside else 0.0
+            dx, dz, r2, q, t = pair_geometry(xa, za, x[b], z[b], period, inv_period,
+                                             inv_h, support2)
+            inside = t > 0.0
             f = fac0 * t * t * t  # grad_a W_ab = f * r_ab
             volb = vol[b]
             rhob = rho[b]
