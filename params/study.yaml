@@ -10,6 +10,7 @@ analysis_window: [0.0, 2.0]          # s; the max scour depth is the maximum ove
 profile_time: 1.8                    # s; Fig 7 bed profiles (before the reflected wave)
 snapshot_times: [1.2, 1.8]           # s; Fig 5/6 snapshots
 threads_per_case: 1
+fill_last_round: true                # the cases of a round the grid leaves short share all cores
 extra_set: []                        # further --set key=value for every case
 resources:
   mem_mb: 1000

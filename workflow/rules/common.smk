@@ -1,6 +1,7 @@
 import os
 
 import pandas as pd
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from solver.scene import MATERIALS_FILE, resolve_path
@@ -31,6 +32,26 @@ def case_overrides(wildcards):
     """--set arguments of one case (lengths in metres)."""
     row = CASES[wildcards.case]
     return grid_sets(row.apron_length_mm, row.barrier_height_mm)
+
+
+def case_threads(wildcards):
+    """Threads of one case: threads_per_case, except in the last round of a local run
+    that the cases do not fill (15 cases two at a time on 2 cores leave one case alone
+    on one core, the other idle for a whole case): with fill_last_round, the last
+    cases of the grid share all the cores. Snakemake starts a job only when its threads
+    are free, so such a case runs alone (first or last), whatever the order it picks."""
+    t = config["threads_per_case"]
+    if not (config["fill_last_round"] and workflow.local_exec):
+        return t
+    try:
+        cores = workflow.cores
+    except WorkflowError:  # no --cores given (e.g. a dry run)
+        return t
+    slots = max(1, cores // t)
+    left = len(CASES) % slots
+    if left and list(CASES).index(wildcards.case) >= len(CASES) - left:
+        return max(t, cores // left)
+    return t
 
 
 def run_files():

@@ -10,7 +10,7 @@ rule simulate:
         dp=config["dp"],
         t_end=config["t_end"],
         overrides=case_overrides,
-    threads: config["threads_per_case"]
+    threads: case_threads
     resources:
         mem_mb=config["resources"]["mem_mb"],
         runtime=config["resources"]["runtime_min_per_case"],

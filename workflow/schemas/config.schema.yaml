@@ -18,6 +18,7 @@ properties:
     items: {type: number, minimum: 0}
     minItems: 1
   threads_per_case: {type: integer, minimum: 1}
+  fill_last_round: {type: boolean}
   extra_set:
     type: array
     items: {type: string, pattern: "^[A-Za-z0-9_.]+=.+$"}
@@ -50,5 +51,5 @@ properties:
         required: [case, dp_um, cfl, coefsound]
     required: [cases, dp_um, profile_time, formal_order, scour_reach, knobs]
 required: [scene, grid, dp, t_end, output_interval, analysis_window, profile_time,
-           snapshot_times, threads_per_case, resources]
+           snapshot_times, threads_per_case, fill_last_round, resources]
 additionalProperties: false
