@@ -5,6 +5,8 @@ import numpy as np
 from .geometry import SEDIMENT, WATER
 from .kernel import kernel_array
 
+BULK_QUANTILE = 0.999  # density_error_water_p999: all but the most compressed 0.1 %
+
 
 def free_surface(x, z, grid_x, dp):
     """eta(x): top of the water in each dp-wide bin (highest centre + dp/2), NaN if dry."""
@@ -125,6 +127,11 @@ class Recorder:
         self._add(s, "mean_density_error", float(rel.mean()) if rel.size else 0.0)
         rel_w = rel[p.phase[fluid] == WATER]
         self._add(s, "max_density_error_water", float(rel_w.max()) if rel_w.size else 0.0)
+        # the bulk of the water: the max is one particle, and at a jet's impact on a wall
+        # or the bed a particle is compressed by up to v_n / c0 (the water hammer of the
+        # artificial sound speed), whatever the resolution
+        self._add(s, "density_error_water_p999",
+                  float(np.quantile(rel_w, BULK_QUANTILE)) if rel_w.size else 0.0)
         self._add(s, "step_count", sim.steps)
         self._add(s, "n_outside", count_outside(p, self.length, self.periodic, self.solids))
         if self.probe is not None:

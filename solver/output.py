@@ -24,6 +24,8 @@ VARIABLES = {
     "max_density_error": ("1", "maximum |rho/rho0 - 1| over fluid particles"),
     "mean_density_error": ("1", "mean |rho/rho0 - 1| over fluid particles"),
     "max_density_error_water": ("1", "maximum |rho/rho0 - 1| over water particles"),
+    "density_error_water_p999": ("1", "99.9th percentile of |rho/rho0 - 1| over water "
+                                 "particles (the bulk; the max is one particle)"),
     "floor_pressure": ("Pa", "pressure at the probe point (Shepard interpolation)"),
     "bed_elevation": ("m", "bed surface elevation (top of sediment with c_v >= bed fraction)"),
     "scour_depth": ("m", "scour depth, initial minus current bed elevation (erosion > 0)"),

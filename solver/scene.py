@@ -71,8 +71,11 @@ PHYSICS = {
     "boundary_layers": Param("int", None, lo=1.0, hi=10.0, lo_closed=True, optional=True),
     "mach_warning": _pos(0.1, hi=1.0),
     "density_limits": Param("interval", [0.5, 2.0]),
-    # fluid |rho/rho0 - 1| beyond which the run stops (weak compressibility lost)
-    "density_error_limit": _pos(0.1, hi=1.0),
+    # fluid |rho/rho0 - 1| beyond which the run stops (weak compressibility lost). Above
+    # the water hammer of an impact, |rho/rho0 - 1| ~ v/c0 (tests/test_validation_water.py):
+    # the study's jets reach max|u|/c0 = 0.16 at dp = 0.005, and a 0.1 limit stopped a
+    # paper case on one grain hit at 4.4 m/s (issue 5). DualSPHysics' RhopOut is +-30 %.
+    "density_error_limit": _pos(0.2, hi=1.0),
     "min_dt_ratio": _pos(1e-4, hi=1.0),
 }
 

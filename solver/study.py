@@ -15,7 +15,8 @@ from .output import VARIABLES, git_commit
 PROFILE_VARS = ("bed_elevation", "scour_depth", "free_surface_elevation")
 SERIES_VARS = ("max_scour_depth", "max_scour_x", "eroded_area", "deposited_area",
                "front_position", "water_mass", "sediment_mass", "max_density_error",
-               "kinetic_energy", "n_suspended", "deep_bed_displacement")
+               "max_density_error_water", "density_error_water_p999", "kinetic_energy",
+               "n_suspended", "deep_bed_displacement")
 GEOMETRY_ATTRS = ("dam.x", "floor.level", "barrier.length", "tank.length", "column.height")
 # the sediment model the database was computed with (its answer depends on it)
 MODEL_ATTRS = ("sediment.material", "sediment.unyielded", "sediment.mu0_factor",

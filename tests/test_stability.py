@@ -18,8 +18,21 @@ GRID = pd.read_csv(ROOT / "params" / "study_grid.tsv", sep="\t")
 CASES = [(r.apron_length_mm / 1000, r.barrier_height_mm / 1000) for r in GRID.itertuples()]
 
 
-def assert_sound(sim, rec, water_density_error=0.03):
-    """The guards a completed run must satisfy."""
+def water_hammer_bound(sim):
+    """The most a water particle can be compressed in a weakly compressible run: the
+    hydrostatic compression of the deepest water, g H0 / c0^2, plus the water hammer of
+    an impact on a wall or the bed at the run's largest speed, p = rho0 c0 v, i.e.
+    rho / rho0 - 1 <= v / c0 (the Tait EOS gives slightly less)."""
+    m = sim.model
+    return abs(m.gravity_z) * m.reference_depth / m.c0**2 + sim.max_mach
+
+
+def assert_sound(sim, rec, water_density_error=0.03, bulk_only=False):
+    """The guards a completed run must satisfy. The water density error is below
+    water_density_error for every particle, or with bulk_only for the bulk (99.9 % of
+    the water particles), every particle then within the water-hammer bound: a jet's
+    impact compresses the particles that hit by v_n / c0, which at the study's c0 =
+    20 sqrt(g H0) and speeds up to 1.25 x Ritter's reaches 4-6 % (issue 5's note)."""
     assert series(rec, "n_outside").max() == 0
     for key in ("water_mass", "sediment_mass"):
         if key in rec.series:
@@ -28,7 +41,12 @@ def assert_sound(sim, rec, water_density_error=0.03):
     for key, values in rec.series.items():
         assert np.all(np.isfinite(np.asarray(values, dtype=float))), key
     assert np.all(np.isfinite(sim.p.x)) and np.all(np.isfinite(sim.p.z))
-    assert series(rec, "max_density_error_water").max() < water_density_error
+    peak = series(rec, "max_density_error_water").max()
+    if bulk_only:
+        assert series(rec, "density_error_water_p999").max() < water_density_error
+        assert peak <= water_hammer_bound(sim)
+    else:
+        assert peak < water_density_error
 
 
 @pytest.mark.parametrize("L, H", CASES)
@@ -45,15 +63,13 @@ def test_study_cases_start_soundly(L, H):
 def test_study_cases_full_run(L, H):
     sim, rec, _ = run_scene("study_case", [f"apron.length={L}", f"barrier.height={H}"],
                             dp=0.0125)
-    # 3 % is met in the first second; wall impacts of the jet later reach 4-5 % at this
-    # coarsest dp (closing note of issue 5), so the run-time guard is the bound here
-    assert_sound(sim, rec, water_density_error=sim.model.density_error_limit)
+    assert_sound(sim, rec, bulk_only=True)
 
 
 @pytest.mark.slow
 def test_tallest_barrier_at_fine_resolution():
     sim, rec, _ = run_scene("study_case", ["barrier.height=0.1"], dp=0.00625)
-    assert_sound(sim, rec)
+    assert_sound(sim, rec, bulk_only=True)
 
 
 def _completes_or_stops_cleanly(overrides, dp, t_end):

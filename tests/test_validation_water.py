@@ -86,3 +86,45 @@ def test_poiseuille_fluid_sticks_to_the_walls():
     exact = force / (2 * nu) * 0.5 * dp * (gap - 0.5 * dp)
     centre = force * gap**2 / (8 * nu)
     assert abs(p.vx[near_wall].mean() - exact) < 0.015 * centre
+
+
+def tait_water_hammer(v, c0, gamma=7.0):
+    """Density ratio behind the shock when water at speed v hits a rigid wall and stops:
+    Rankine-Hugoniot for a fluid at rest behind the shock, v^2 = p (1/rho0 - 1/rho), with
+    the Tait EOS p = rho0 c0^2 / gamma [(rho/rho0)^gamma - 1]; ~ 1 + v/c0 for v << c0."""
+    def excess(r):  # r = rho / rho0
+        return (c0**2 / gamma) * (r**gamma - 1.0) * (1.0 - 1.0 / r) - v**2
+    lo, hi = 1.0, 1.0 + 2.0 * v / c0
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if excess(mid) < 0.0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+@pytest.mark.parametrize("v", [0.4, 0.8])
+def test_water_hammer_on_the_floor(v):
+    """A water slab falling flat on the floor at speed v (no gravity, c0 = 20 m/s): the
+    water the shock has stopped is compressed as Rankine-Hugoniot says, rho/rho0 - 1 ~
+    v/c0, within 3 %. This is the compression a jet's impact gives the particles that
+    hit, whatever dp: at the study's c0 and speeds it is the 4-6 % single-particle peak
+    of the density error (tests/test_stability.py, issue 5's note)."""
+    from solver.geometry import WATER
+    from solver.scene import load_scene
+    from solver.simulation import Simulation
+
+    c0 = 20.0
+    sim = Simulation(load_scene("still_water", ["physics.gravity=0", f"physics.sound_speed={c0}",
+                                                "fluid.water.x=[0.2,0.8]"], dp=0.01))
+    p = sim.p
+    p.vz[p.is_fluid] = -v
+    t_end = 0.15 / c0  # the shock is 0.15 m up, the side edges' relief 0.15 m in
+    sim.run(t_end, t_end, progress=False)
+    p = sim.p
+    water = p.is_fluid & (p.phase == WATER) & (np.abs(p.x - 0.5) < 0.15)
+    stopped = water & (p.z < 0.08)
+    ahead = water & (p.z > 0.2)
+    expected = tait_water_hammer(v, c0) - 1.0
+    assert np.mean(p.rho[stopped] / 1000.0 - 1.0) == pytest.approx(expected, rel=0.03)
+    assert abs(np.mean(p.vz[stopped])) < 0.03 * v  # stopped by the floor
+    assert abs(np.mean(p.rho[ahead] / 1000.0 - 1.0)) < 0.05 * expected  # not yet reached
+    assert np.mean(p.vz[ahead]) == pytest.approx(-v, rel=0.01)

@@ -143,6 +143,14 @@ def test_default_profile_schedules_fifteen_runs(tmp_path):
     r = snakemake(project, "-n")
     assert r.returncode == 0, r.stderr[-2000:]
     assert scheduled(r.stdout, "simulate") == 15
+    # 15 one-thread cases on 2 cores: seven pairs, and the last case of the grid alone
+    # on both cores instead of on one (fill_last_round)
+    r = snakemake(project, "-n", "--cores", "2")  # a dry run takes no cores from the profile
+    jobs = re.findall(r"rule simulate:\n((?:\s+.*\n)+)", r.stdout)
+    two = [j for j in jobs if re.search(r"^\s*threads: 2$", j, re.M)]
+    assert len(jobs) == 15 and len(two) == 1 and "case=L750_H100" in two[0]
+    r = snakemake(project, "-n", "--cores", "2", "--config", "fill_last_round=false")
+    assert "threads: 2" not in r.stdout
 
 
 def test_lint_is_clean():

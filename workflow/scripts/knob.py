@@ -32,6 +32,7 @@ summary = {
     "steps": sim.steps, "wall_time_s": sim.wall_time_s, "max_mach": sim.max_mach,
     "max_scour_depth": float(np.max(rec.series["max_scour_depth"])),
     "max_density_error_water": float(np.max(rec.series["max_density_error_water"])),
+    "density_error_water_p999": float(np.max(rec.series["density_error_water_p999"])),
 }
 with open(sm.output[0], "w") as f:
     json.dump(summary, f, indent=1)
