@@ -84,6 +84,7 @@ def bench(scene_name, dp=None, steps=200, threads=None, repeats=3, overrides=())
     sim.step()
     typical = time.perf_counter() - t0
     walls = []
+    searches = sim.neighbours.builds
     for _ in range(repeats):
         t0 = time.perf_counter()
         for _ in range(steps):
@@ -99,6 +100,9 @@ def bench(scene_name, dp=None, steps=200, threads=None, repeats=3, overrides=())
         "particle_steps_per_s": n * steps / wall,
         "particle_evals_per_s": n * steps * evals_per_step / wall,
         "jit_s": max(first - typical, 0.0),
+        # the cell searches of the kept neighbour list: one every this many steps
+        "steps_per_neighbour_search":
+            steps * repeats / max(sim.neighbours.builds - searches, 1),
         "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
         "machine": f"{os.cpu_count()} cpus, {sys.platform}",
     }

@@ -35,6 +35,7 @@ class Model:
     density_error_limit: float
     min_dt_ratio: float
     mach_warning: float
+    neighbour_skin: float  # kept neighbour list's extra radius (a length)
     reference_depth: float
 
 
@@ -99,4 +100,5 @@ def build_model(values) -> Model:
                  sps_cs_delta2=(ph["sps_cs"] * dp) ** 2, sps_ci_delta2=ph["sps_ci"] * dp * dp,
                  density_limits=(lo, hi), density_error_limit=ph["density_error_limit"],
                  min_dt_ratio=ph["min_dt_ratio"],
-                 mach_warning=ph["mach_warning"], reference_depth=depth)
+                 mach_warning=ph["mach_warning"], neighbour_skin=ph["neighbour_skin"] * h,
+                 reference_depth=depth)

@@ -88,6 +88,7 @@ def build_dataset(sim, recorder) -> xr.Dataset:
         "n_particles": int(p.n), "n_fluid": int(p.is_fluid.sum()),
         "n_boundary": int((~p.is_fluid).sum()), "n_boundary_layers": sim.geometry.n_layers,
         "n_steps": sim.steps, "n_force_evaluations": sim.force_evaluations,
+        "n_neighbour_searches": sim.neighbours.builds,
         "wall_time_s": sim.wall_time_s,
         "dt_initial_s": sim.dt_initial or 0.0, "dt_min_s": sim.dt_min, "dt_max_s": sim.dt_max,
         "max_mach": sim.max_mach,

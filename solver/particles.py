@@ -1,4 +1,4 @@
-"""Particle state as a structure of arrays, reordered by cell every step."""
+"""Particle state as a structure of arrays, reordered by cell at every cell search."""
 
 import numpy as np
 from numba import njit, prange

@@ -77,6 +77,9 @@ PHYSICS = {
     # paper case on one grain hit at 4.4 m/s (issue 5). DualSPHysics' RhopOut is +-30 %.
     "density_error_limit": _pos(0.2, hi=1.0),
     "min_dt_ratio": _pos(1e-4, hi=1.0),
+    # extra radius of the kept neighbour list, in h: the cells are searched again only when
+    # a particle has moved half of it (solver/neighbours.py); 0 searches them every step
+    "neighbour_skin": _nonneg(0.3, hi=2.0),
 }
 
 SCHEMA = {

@@ -45,22 +45,26 @@ class Simulation:
         self.criterion_counts = dict.fromkeys(CRITERIA, 0)
         self.max_mach = 0.0
         self.speed = 0.0  # max|u| at the end of the last step (sets the list's skin)
-        self.neighbours = NeighbourList(self.p.n)
+        self.neighbours = NeighbourList(self.p.n, self.model.neighbour_skin)
         self.mach_warned = False
         self.wall_time_s = 0.0
 
     # -- one step -------------------------------------------------------------
     def sort(self):
-        """Rebuild the cell list, reorder the particles by cell and list every particle's
-        neighbours for both evaluations of the step (every step)."""
-        p, m = self.p, self.model
+        """List every particle's neighbours for both evaluations of the step: selected from
+        the kept list while it holds every pair of the step, else through a rebuilt cell
+        list, with the particles reordered by cell (solver/neighbours.py)."""
+        p, m, nl = self.p, self.model, self.neighbours
         # the skin covers the half-step motion at max|u|/c0 up to the warning level and
         # beyond it (the list must hold every pair the predicted positions bring within 2h)
         radius = search_radius(m.h, m.cfl, max(self.speed / m.c0, m.mach_warning))
-        self.grid = make_grid(p.x, p.z, radius, self.periodic, 0.0, self.period)
+        if nl.holds(p.x, p.z, radius, self.period):
+            nl.select(p.x, p.z, radius, self.period)
+            return
+        self.grid = make_grid(p.x, p.z, radius + nl.skin, self.periodic, 0.0, self.period)
         order, cell_start = counting_sort(p.x, p.z, self.grid)
         p.reorder(order)
-        self.neighbours.build(p.x, p.z, p.is_fluid, cell_start, self.grid, radius)
+        nl.build(p.x, p.z, p.is_fluid, cell_start, self.grid, radius)
 
     def _column_floors(self):
         """The solid level under every column: the bottom of its lowest fluid particle at
