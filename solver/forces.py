@@ -14,7 +14,9 @@ the velocity and viscosity a neighbour shows) are gathered once per evaluation
 (`gather_fields`). The vectorised sums are 1.5x faster than the same sums with branches
 (dp = 0.01, one thread); with the neighbour list, a whole step of study_case at dp =
 0.005 (t = 1 s) takes 13.3 ms on one thread, against 25.3 ms with the former branchy
-loop that searched the cells in both evaluations.
+loop that searched the cells in both evaluations (and, in a later session of this
+machine, 12.4 ms with the list kept over steps against 14.5 ms searching every step;
+this loop is then 60 % of a step).
 
 Viscous term (choice (i) of PHYSICS.md section 4, the Morris / Lo & Shao operator):
     sum_b m_b (mu_a + mu_b) / (rho_a rho_b) * (r_ab . grad W) / (r^2 + eta^2) * u_ab,
