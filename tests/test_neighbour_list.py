@@ -6,7 +6,7 @@ round-off."""
 import numpy as np
 import pytest
 from conftest import run_scene
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from solver.cells import counting_sort, make_grid, neighbour_pairs_bruteforce
@@ -35,6 +35,7 @@ def test_kept_list_gives_the_pairs_of_the_moved_cloud_or_is_rebuilt(n, move, per
     """Move a random cloud by up to `move` x half the skin: the list must say it holds
     exactly when 2 max displacement + radius <= kept radius, and then the selected list
     must equal brute force at the moved positions (minimum image where x is periodic)."""
+    assume(abs(move - 1.0) > 1e-9)  # exactly at the limit, round-off decides
     rng = np.random.default_rng(seed)
     radius, skin, period = 0.1, 0.03, 1.0
     x, z = rng.uniform(0.0, period, n), rng.uniform(0.0, 0.5, n)
