@@ -6,6 +6,8 @@ Corrector:  u(n+1) = u + dt a',  r(n+1) = r + dt (u + u(n+1))/2,
 Boundary particles keep position and zero velocity; their density evolves by (S3)
 and is clamped at rho0 (no suction on walls). Held (rigid unyielded) sediment keeps its
 start-of-step position with zero velocity; its density evolves unclamped.
+The pressure follows from the density by the Tait EOS (solver/eos.py: an integer gamma
+by repeated squaring, not pow()).
 """
 
 import math

@@ -69,6 +69,15 @@ def test_eos_round_trip(p_rel, rho0, c0):
     assert pressure(float(rho), rho0, b, 7.0) == pytest.approx(p, rel=1e-9, abs=1e-9 * b)
 
 
+@settings(max_examples=100, deadline=None)
+@given(st.floats(0.5, 2.0), st.sampled_from([1.0, 2.0, 3.0, 7.0, 10.0, 1.4, 7.5]))
+def test_eos_integer_exponent_by_squaring_is_the_power(ratio, gamma):
+    """The repeated squaring of an integer gamma gives (rho/rho0)^gamma to round-off."""
+    rho0, b = 1000.0, 1.0
+    assert pressure(ratio * rho0, rho0, b, gamma) == pytest.approx(
+        math.pow(ratio, gamma) - 1.0, rel=1e-13, abs=1e-14)
+
+
 def test_eos_sound_speed():
     """dp/drho at rho0 equals c0^2 (the definition of B)."""
     c0, rho0 = 30.0, 1000.0
