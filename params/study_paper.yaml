@@ -1,8 +1,8 @@
 # Overlay of params/study.yaml for the paper profile: the paper's dp = 0.005.
 dp: 0.005
-# two single-thread cases at a time beat one two-thread case on 2 cores: a step of
-# study_case at dp = 0.005 takes 13.3 ms on one thread and 8.0 ms on two, and two cases
-# side by side on one thread each take 907-1149 s (ten cases; closing note of issue 5);
-# the 15th case runs alone on both cores (fill_last_round)
+# two single-thread cases at a time beat one two-thread case on 2 cores (a step of
+# study_case at dp = 0.005: 13.3 ms on one thread, 8.0 ms on two); two cases side by side
+# on one thread each take 848-1144 s with the kept neighbour list (seven cases; closing
+# notes of issue 5); the 15th case runs alone on both cores (fill_last_round)
 threads_per_case: 1
 resources: {mem_mb: 2000, runtime_min_per_case: 300}
