@@ -134,6 +134,8 @@ class NeighbourList:
         self._step = _Table(n, width)
         self._kept = _Table(n, width) if skin > 0.0 else self._step
         self.kept_radius = 0.0
+        self.period = 0.0  # x-period and its inverse of the last search's grid (0: none)
+        self.inv_period = 0.0
         self.x_built = np.zeros(n)
         self.z_built = np.zeros(n)
         self.builds = 0  # cell searches (rebuilds) so far
@@ -146,12 +148,12 @@ class NeighbourList:
     def count(self):
         return self._step.count
 
-    def holds(self, x, z, radius, period=0.0):
+    def holds(self, x, z, radius):
         """Whether the kept list holds every pair closer than `radius` at (x, z)."""
         if self.builds == 0 or self.skin == 0.0:
             return False
-        inv_period = 1.0 / period if period > 0.0 else 0.0
-        moved = _max_displacement(x, z, self.x_built, self.z_built, period, inv_period)
+        moved = _max_displacement(x, z, self.x_built, self.z_built, self.period,
+                                  self.inv_period)
         return 2.0 * moved + radius <= self.kept_radius
 
     def build(self, x, z, is_fluid, cell_start, grid, radius):
@@ -159,16 +161,16 @@ class NeighbourList:
         radius + skin) for the kept list, and select the step's list from it."""
         self.kept_radius = radius + self.skin
         self._kept.fill(_fill, x, z, is_fluid, cell_start, grid, self.kept_radius ** 2)
+        self.period, self.inv_period = grid.period, grid.inv_period
         self.x_built[:] = x
         self.z_built[:] = z
         self.builds += 1
         if self._kept is not self._step:
-            self.select(x, z, radius, grid.period)
+            self.select(x, z, radius)
 
-    def select(self, x, z, radius, period=0.0):
+    def select(self, x, z, radius):
         """The step's list: the kept pairs closer than `radius` (after `holds`)."""
-        inv_period = 1.0 / period if period > 0.0 else 0.0
-        self._step.fill(_select, x, z, period, inv_period, radius * radius,
+        self._step.fill(_select, x, z, self.period, self.inv_period, radius * radius,
                         self._kept.table, self._kept.count)
 
     def pairs(self):

@@ -58,8 +58,8 @@ class Simulation:
         # the skin covers the half-step motion at max|u|/c0 up to the warning level and
         # beyond it (the list must hold every pair the predicted positions bring within 2h)
         radius = search_radius(m.h, m.cfl, max(self.speed / m.c0, m.mach_warning))
-        if nl.holds(p.x, p.z, radius, self.period):
-            nl.select(p.x, p.z, radius, self.period)
+        if nl.holds(p.x, p.z, radius):
+            nl.select(p.x, p.z, radius)
             return
         self.grid = make_grid(p.x, p.z, radius + nl.skin, self.periodic, 0.0, self.period)
         order, cell_start = counting_sort(p.x, p.z, self.grid)

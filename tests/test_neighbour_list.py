@@ -48,10 +48,10 @@ def test_kept_list_gives_the_pairs_of_the_moved_cloud_or_is_rebuilt(n, move, per
     if periodic:
         x1 = x1 % period
     xs, zs = x1[order], z1[order]
-    held = nl.holds(xs, zs, radius, period if periodic else 0.0)
+    held = nl.holds(xs, zs, radius)
     assert held == (2.0 * step.max() + radius <= radius + skin)
     if held:
-        nl.select(xs, zs, radius, period if periodic else 0.0)
+        nl.select(xs, zs, radius)
         found = {(int(order[a]), int(order[b])) for a, b in nl.pairs()}
         assert found == expected_pairs(x1, z1, fluid, radius, period if periodic else 0.0)
 
