@@ -2,7 +2,8 @@
 dp: 0.005
 # two single-thread cases at a time beat one two-thread case on 2 cores (a step of
 # study_case at dp = 0.005: 13.3 ms on one thread, 8.0 ms on two); two cases side by side
-# on one thread each take 848-1144 s with the kept neighbour list (seven cases; closing
-# notes of issue 5); the 15th case runs alone on both cores (fill_last_round)
+# on one thread each took 739-1145 s with the kept neighbour list, the whole profile
+# 1 h 52 min (closing notes of issue 5); the 15th case runs alone on both cores
+# (fill_last_round: 375 s)
 threads_per_case: 1
 resources: {mem_mb: 2000, runtime_min_per_case: 300}
