@@ -17,6 +17,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/gather.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/convergence.smk"
+include: "workflow/rules/refine.smk"
 
 
 rule all:
@@ -24,5 +25,6 @@ rule all:
         "results/study.nc",
         "results/catalogue.csv",
         "results/optimum.json",
+        "results/claims.csv",
         figure_files(),
     default_target: True

@@ -7,6 +7,7 @@ dependencies:
   - llvmlite
   - numpy>=1.26
   - pandas>=2.0
+  - scipy>=1.11
   - xarray>=2024.1
   - netcdf4>=1.6
   - matplotlib>=3.8

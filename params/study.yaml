@@ -7,6 +7,20 @@ dp: 0.0125                           # m; the smallest barrier (25 mm) is two pa
 t_end: 2.0                           # s of physical time (STUDY.md)
 output_interval: 0.05                # s
 analysis_window: [0.0, 2.0]          # s; the max scour depth is the maximum over it
+# Ensembles (docs/uncertainty.md): K runs per case differing only in a seeded initial
+# perturbation of 1e-3 dp; statistics are over them
+realizations: 3
+instants: [1.2, 1.8]                 # s; S and the eroded area are also taken here (the paper's)
+figure_of_merit: max_scour_depth     # what the optimum and the claims rank (docs/uncertainty.md)
+figure_of_merit_instant: null        # s; for the *_at_instant figures of merit
+confidence: 0.95                     # of the intervals, the optimum's set and the claims
+# m; cases or effects closer than this are not resolved whatever the spread: a tenth of
+# the paper's dp, the bed measure's accuracy (tests/test_bed_measure.py)
+equivalence_margin: 0.0005
+claims: {peak_time: 1.2, time_band: 0.2}   # s; "maximum scour near 1.2 s" means within the band
+# snakemake --cores 2 refine: heights half way between the grid's up to this, and the
+# apron length half way between the two best cases' (solver/refinement.py)
+refine: {max_height_mm: 50}
 profile_time: 1.8                    # s; Fig 7 bed profiles (before the reflected wave)
 snapshot_times: [1.2, 1.8]           # s; Fig 5/6 snapshots
 threads_per_case: 1
@@ -21,6 +35,7 @@ resources:
 # ladder uses 6.25 mm; levels with a barrier under two particles are skipped.
 convergence:
   cases: [[500, 25], [500, 0]]        # [apron length, barrier height] in mm
+  realizations: 3                     # K per level: the ensemble spread beside the GCI
   dp_um: [20000, 12500, 10000, 6250, 5000]   # 5 mm: 15-16 min a case (1 thread, 2 at a time)
   profile_time: 1.8
   # formal order of the SPH discretisation (Wendland C2 kernel, fixed h/dp) for the GCI's

@@ -7,3 +7,6 @@ dp: 0.005
 # (fill_last_round: 375 s)
 threads_per_case: 1
 resources: {mem_mb: 2000, runtime_min_per_case: 300}
+# one realization per case by default (K = 3 triples the cost): every figure says so,
+# and the optimum is "not resolved" without a spread; --config realizations=3 for more
+realizations: 1

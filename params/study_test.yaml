@@ -6,3 +6,6 @@ output_interval: 0.05
 analysis_window: [0.0, 0.3]
 profile_time: 0.3
 snapshot_times: [0.1, 0.3]
+realizations: 2
+instants: [0.2, 0.3]
+claims: {peak_time: 0.3, time_band: 0.05}

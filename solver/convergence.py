@@ -15,6 +15,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .ensemble import t_half
+
 
 def observed_order(h, f, formal_order=None):
     """Observed order p and GCI of the finest value from three levels.
@@ -87,20 +89,21 @@ def spread_uncertainty(value, levels):
 
 
 def ladder_table(runs, profile_time, scour_reach=None):
-    """runs: iterable of (case, dp, path). One row per run with cost and results, and the
-    RMS difference of the bed profile at profile_time from the finest run of the case:
-    over the whole erodible reach, and (scour_reach given, m) over the scour zone only,
-    from the apron end (dam.x + apron.length) scour_reach downstream; the whole reach
-    includes sediment thrown up at the end wall, which the bed profile counts as bed."""
+    """runs: iterable of (case, dp, realization, path). One row per run with cost and
+    results, and the RMS difference of its bed profile at profile_time from the finest
+    level's ensemble-mean profile of the case: over the whole erodible reach, and
+    (scour_reach given, m) over the scour zone only, from the apron end (dam.x +
+    apron.length) scour_reach downstream."""
     rows = []
     profiles = {}
-    for case, dp, path in runs:
+    for case, dp, realization, path in runs:
         with xr.open_dataset(path) as ds:
             hist = ds["max_scour_depth"]
             k = int(np.argmax(hist.fillna(-np.inf).values))
             prof = ds["bed_elevation"].sel(time=profile_time, method="nearest")
-            profiles[(case, dp)] = prof.to_series().dropna()
-            rows.append({"case": case, "dp": dp, "particles": int(ds.attrs["n_particles"]),
+            profiles[(case, dp, realization)] = prof.to_series().dropna()
+            rows.append({"case": case, "dp": dp, "realization": realization,
+                         "particles": int(ds.attrs["n_particles"]),
                          "steps": int(ds.attrs["n_steps"]),
                          "wall_time_s": float(ds.attrs["wall_time_s"]),
                          "peak_rss_mb": float(ds.attrs.get("peak_rss_mb", np.nan)),
@@ -110,12 +113,14 @@ def ladder_table(runs, profile_time, scour_reach=None):
                          "eroded_area": float(ds["eroded_area"].sel(time=profile_time,
                                                                     method="nearest")),
                          "apron_end": float(ds.attrs["dam.x"] + ds.attrs["apron.length"])})
-    table = pd.DataFrame(rows).sort_values(["case", "dp"]).reset_index(drop=True)
+    table = pd.DataFrame(rows).sort_values(["case", "dp", "realization"]).reset_index(
+        drop=True)
     l2, l2_zone = [], []
     for _, row in table.iterrows():
         finest = table[table.case == row.case].dp.min()
-        fine = profiles[(row.case, finest)]
-        mine = profiles[(row.case, row.dp)]
+        fine = pd.concat([v for (c, d, _), v in profiles.items()
+                          if c == row.case and d == finest], axis=1).mean(axis=1)
+        mine = profiles[(row.case, row.dp, row.realization)]
         diff = np.interp(fine.index.values, mine.index.values, mine.values) - fine.values
         l2.append(float(np.sqrt(np.mean(diff**2))))
         if scour_reach is not None:
@@ -128,17 +133,94 @@ def ladder_table(runs, profile_time, scour_reach=None):
     return table.drop(columns="apron_end")
 
 
+def ladder_summary(table, confidence=0.95):
+    """One row per (case, dp): the ensemble mean of each result, the ensemble standard
+    deviation of the max scour depth and the half-width of the t-interval of its mean
+    (the sampling uncertainty at this level), the number of realizations, and the mean
+    cost of one run."""
+    rows = []
+    for (case, dp), group in table.groupby(["case", "dp"]):
+        s = group.max_scour_depth.values
+        row = {"case": case, "dp": dp, "realizations": len(group)}
+        for name in group.columns.drop(["case", "dp", "realization"]):
+            row[name] = float(group[name].mean())
+        row["max_scour_depth_std"] = float(np.std(s, ddof=1)) if s.size > 1 else np.nan
+        row["sampling_uncertainty"] = t_half(s, confidence)
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def gci_table(table, formal_order=None):
-    """Observed order and GCI of the max scour depth per case (three finest levels)."""
+    """Observed order and GCI of the (ensemble-mean) max scour depth per case from the
+    three finest levels, with the ensemble spread and sampling uncertainty of the finest
+    level beside it where the table has them (ladder_summary)."""
     rows = []
     for case, group in table.groupby("case"):
         if len(group) < 3:
             continue
         res = observed_order(group.dp.values, group.max_scour_depth.values, formal_order)
         f1, f2, f3 = res["f"]
+        finest = group.loc[group.dp.idxmin()]
         rows.append({"case": case, "order": res["p"], "order_in_gci": res["p_gci"],
                      "safety_factor": res["safety"], "gci": res["gci"],
                      "uncertainty": res["uncertainty"], "extrapolated": res["extrapolated"],
                      "kind": res["kind"], "finest_dp": res["h"][0],
-                     "f1": f1, "f2": f2, "f3": f3})  # the three finest values, finest first
+                     "f1": f1, "f2": f2, "f3": f3,  # the three finest values, finest first
+                     "ensemble_std_finest": finest.get("max_scour_depth_std", np.nan),
+                     "sampling_uncertainty_finest": finest.get("sampling_uncertainty",
+                                                               np.nan)})
+    return pd.DataFrame(rows)
+
+
+def discretisation_error(summary, gci):
+    """Per (case, dp): the estimated discretisation error of the ensemble mean: the
+    distance from the Richardson-extrapolated value where the ladder has an observed
+    order (the finest level: its GCI), else the distance from the finest level's mean
+    (the finest level's own error is then unknown: NaN)."""
+    out = []
+    for _, row in summary.iterrows():
+        g = gci[gci.case == row.case]
+        ext = float(g.extrapolated.iloc[0]) if len(g) else np.nan
+        finest = summary[summary.case == row.case].dp.min()
+        if np.isfinite(ext) and g.kind.iloc[0] in ("monotone", "converged"):
+            err = (float(g.uncertainty.iloc[0]) if row.dp == finest
+                   else abs(row.max_scour_depth - ext))
+        else:
+            ref = summary[(summary.case == row.case) & (summary.dp == finest)]
+            err = (np.nan if row.dp == finest
+                   else abs(row.max_scour_depth - float(ref.max_scour_depth.iloc[0])))
+        out.append(err)
+    return np.asarray(out)
+
+
+def budget_table(summary, gci, z=1.96):
+    """The speed-accuracy trade with two knobs: for each case, level dp and ensemble size
+    k = 1..K measured there, the cost of k runs (core-seconds: one thread each) and the
+    total uncertainty of the ensemble mean, sqrt(discretisation^2 + sampling^2), with the
+    sampling part z s_dp / sqrt(k) from the level's measured spread s_dp."""
+    rows = []
+    disc = discretisation_error(summary, gci)
+    for (_, row), d in zip(summary.iterrows(), disc, strict=True):
+        for k in range(1, int(row.realizations) + 1):
+            sampling = z * row.max_scour_depth_std / math.sqrt(k)
+            rows.append({"case": row.case, "dp": row.dp, "k": k,
+                         "cost_core_s": k * row.wall_time_s,
+                         "discretisation": d, "sampling": sampling,
+                         "total": math.hypot(d, sampling)})
+    return pd.DataFrame(rows)
+
+
+def recommend(budget, budgets_core_s):
+    """For each budget (core-seconds per case): the (dp, k) of least total uncertainty
+    that fits, over the cases of the budget table (worst case of the cases)."""
+    worst = budget.groupby(["dp", "k"]).agg(cost_core_s=("cost_core_s", "max"),
+                                            total=("total", "max")).reset_index()
+    worst = worst[np.isfinite(worst.total)]
+    rows = []
+    for b in budgets_core_s:
+        fits = worst[worst.cost_core_s <= b]
+        if len(fits):
+            best = fits.loc[fits.total.idxmin()]
+            rows.append({"budget_core_s": b, "dp": best.dp, "k": int(best.k),
+                         "cost_core_s": best.cost_core_s, "total": best.total})
     return pd.DataFrame(rows)

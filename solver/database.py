@@ -4,16 +4,21 @@ A small API used by the figure scripts, the query command and users:
     ds = open_study("results/study.nc")
     select(ds, L=0.5, H=0.025, time=1.8)        -> an xarray selection
     max_scour_table(ds)                          -> pandas DataFrame, one row per case
-    bed_profile(ds, L=0.5, H=0.025, time=1.8)    -> pandas Series z_b(x)
-    optimum(ds)                                  -> dict of the least-scour case
+    case_table(ds, name, instant)                -> ensemble statistics of a figure of merit
+    bed_profile(ds, L=0.5, H=0.025, time=1.8)    -> pandas Series z_b(x) (ensemble mean)
+    optimum(ds)                                  -> dict: the least case and its confidence
 Short names: L = apron_length, H = barrier_height (0 = no barrier).
 """
 
+import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .ensemble import case_samples, indistinguishable, probability_least, t_interval
+
 ALIASES = {"L": "apron_length", "H": "barrier_height", "t": "time", "time": "time",
-           "apron_length": "apron_length", "barrier_height": "barrier_height", "x": "x"}
+           "apron_length": "apron_length", "barrier_height": "barrier_height", "x": "x",
+           "r": "realization", "realization": "realization", "instant": "instant"}
 
 
 def open_study(path) -> xr.Dataset:
@@ -27,7 +32,7 @@ def _indexers(ds, where):
             continue
         dim = ALIASES.get(key)
         if dim is None or dim not in ds.dims:
-            raise KeyError(f"unknown selector '{key}' (use L, H, time or x)")
+            raise KeyError(f"unknown selector '{key}' (use L, H, r, time, instant or x)")
         out[dim] = value
     return out
 
@@ -35,34 +40,127 @@ def _indexers(ds, where):
 def select(ds, **where):
     """Select by L / H / time / x; exact for L and H, nearest for time and x."""
     idx = _indexers(ds, where)
-    exact = {k: v for k, v in idx.items() if k in ("apron_length", "barrier_height")}
+    exact = {k: v for k, v in idx.items()
+             if k in ("apron_length", "barrier_height", "realization")}
     near = {k: v for k, v in idx.items() if k not in exact}
     out = ds.sel(exact) if exact else ds
     return out.sel(near, method="nearest") if near else out
 
 
+def figure_of_merit(ds, name="max_scour_depth", instant=None) -> xr.DataArray:
+    """One figure of merit per case and realization (apron_length, barrier_height,
+    realization); `instant` (s) picks the instant of the *_at_instant ones."""
+    if name not in ds:
+        raise KeyError(f"unknown figure of merit '{name}'")
+    values = ds[name]
+    if "instant" in values.dims:
+        if instant is None:
+            raise KeyError(f"figure of merit '{name}' needs an instant")
+        values = values.sel(instant=instant, method="nearest")
+    if "realization" not in values.dims:  # a database of single runs
+        values = values.expand_dims(realization=[0], axis=-1)
+    return values.transpose("apron_length", "barrier_height", "realization")
+
+
+def case_table(ds, name="max_scour_depth", instant=None, confidence=0.95) -> pd.DataFrame:
+    """One row per case: L, H, the ensemble mean, standard deviation, t-interval and
+    number of realizations of a figure of merit."""
+    mean, std, lo, hi, n = t_interval(figure_of_merit(ds, name, instant), confidence)
+    table = xr.Dataset({"mean": mean, "std": std, "ci_low": lo, "ci_high": hi,
+                        "n": n}).to_dataframe().reset_index()
+    return table.sort_values(["apron_length", "barrier_height"]).reset_index(drop=True)
+
+
 def max_scour_table(ds) -> pd.DataFrame:
-    """One row per case: L, H, max scour depth over the analysis window, when, where."""
-    names = ["max_scour_depth", "max_scour_time", "max_scour_location", "eroded_area_final",
-             "max_scour_depth_uncertainty"]
-    present = [n for n in names if n in ds]
-    df = ds[present].to_dataframe().reset_index()
-    return df.sort_values(["apron_length", "barrier_height"]).reset_index(drop=True)
+    """One row per case: L, H, the ensemble mean of the max scour depth over the
+    analysis window with its spread, and when and where (means over realizations)."""
+    table = case_table(ds).rename(columns={"mean": "max_scour_depth",
+                                           "std": "max_scour_depth_std",
+                                           "ci_low": "max_scour_depth_ci_low",
+                                           "ci_high": "max_scour_depth_ci_high",
+                                           "n": "realizations"})
+    for extra in ("max_scour_time", "max_scour_location", "max_scour_depth_uncertainty"):
+        if extra in ds:
+            v = ds[extra]
+            v = v.mean("realization") if "realization" in v.dims else v
+            table[extra] = v.transpose("apron_length", "barrier_height").values.ravel()
+    return table
 
 
-def bed_profile(ds, L, H, time) -> pd.Series:
-    sel = select(ds, L=L, H=H, time=time)
-    return sel["bed_elevation"].to_series().dropna()
+def bed_profile(ds, L, H, time, realization=None) -> pd.Series:
+    """z_b(x) of one case at one time: one realization, or the ensemble mean."""
+    sel = select(ds, L=L, H=H, time=time)["bed_elevation"]
+    if "realization" in sel.dims:
+        sel = sel.mean("realization") if realization is None else sel.sel(
+            realization=realization)
+    return sel.to_series().dropna()
 
 
-def optimum(ds) -> dict:
-    """The case with the least maximum scour depth and its L/H (None without barrier)."""
-    table = max_scour_table(ds)
-    row = table.loc[table["max_scour_depth"].idxmin()]
+def _ratio(L, H):
+    return (L / H) if H > 0 else None
+
+
+def optimum(ds, name="max_scour_depth", instant=None, confidence=0.95, margin=0.0,
+            n_draws=10000, seed=0) -> dict:
+    """The least case by the ensemble mean of a figure of merit, with its confidence:
+    the probability that each case is the least (ensemble.probability_least) and the
+    cases not distinguishable from it at `confidence` (Welch's t-test) or closer to it
+    than `margin`. `resolved` is true only when that set is the best case alone."""
+    values = figure_of_merit(ds, name, instant)
+    samples = case_samples(values)
+    table = case_table(ds, name, instant, confidence).dropna(subset=["mean"])
+    row = table.loc[table["mean"].idxmin()]
     L, H = float(row["apron_length"]), float(row["barrier_height"])
-    return {"apron_length": L, "barrier_height": H,
-            "max_scour_depth": float(row["max_scour_depth"]),
-            "ratio_L_over_H": (L / H) if H > 0 else None}
+    prob = probability_least(samples, n_draws, seed)
+    same = indistinguishable(samples, (L, H), confidence, margin)
+    means = {(float(r.apron_length), float(r.barrier_height)): float(r["mean"])
+             for _, r in table.iterrows()}
+    scour = case_table(ds, "max_scour_depth", None, confidence)
+    best_scour = scour[(scour.apron_length == L) & (scour.barrier_height == H)]["mean"]
+    k = int(values.sizes["realization"])
+    out = {
+        "apron_length": L, "barrier_height": H,
+        "max_scour_depth": float(best_scour.iloc[0]),
+        "ratio_L_over_H": _ratio(L, H),
+        "figure_of_merit": name, "instant": instant,
+        "value": float(row["mean"]), "value_std": _finite(row["std"]),
+        "value_ci": [_finite(row["ci_low"]), _finite(row["ci_high"])],
+        "realizations": k, "confidence": confidence, "equivalence_margin": margin,
+        "resolved": len(same) == 1,
+        "probability_least": [
+            {"apron_length": a, "barrier_height": b, "ratio_L_over_H": _ratio(a, b),
+             "probability": p}
+            for (a, b), p in sorted(prob.items(), key=lambda kv: -(kv[1] or 0.0))],
+        "indistinguishable": [
+            {"apron_length": a, "barrier_height": b, "ratio_L_over_H": _ratio(a, b),
+             "mean": means[(a, b)], "p_value": _finite(p)}
+            for (a, b), p in sorted(same.items(), key=lambda kv: means[kv[0]])],
+    }
+    out["statement"] = optimum_statement(out)
+    return out
+
+
+def _finite(v):
+    v = float(v)
+    return v if np.isfinite(v) else None
+
+
+def case_label(L, H):
+    return f"L = {L:.2f} m, " + (f"H = {H * 1000:.0f} mm" if H > 0 else "no barrier")
+
+
+def optimum_statement(best) -> str:
+    """One sentence a report can quote."""
+    label = case_label(best["apron_length"], best["barrier_height"])
+    if best["realizations"] < 2:
+        return (f"least {best['figure_of_merit']}: {label} (one realization per case: "
+                f"no spread measured, the ranking is not resolved)")
+    if best["resolved"]:
+        return (f"least {best['figure_of_merit']}: {label}, resolved at "
+                f"{best['confidence'] * 100:g} % from every other case")
+    others = len(best["indistinguishable"]) - 1
+    return (f"not resolved: {label} has the least ensemble mean, but {others} other "
+            f"case(s) are not distinguishable from it at {best['confidence'] * 100:g} %")
 
 
 def parse_where(text: str) -> dict:

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from .bed import BedSurface
 from .geometry import SEDIMENT, WATER
 from .kernel import kernel_array
 
@@ -56,9 +57,9 @@ def count_outside(p, length, periodic, solids):
 
 
 def bed_top(x, z, grid_x, dp, floor):
-    """z_b(x): highest bed particle (+ dp/2) within dp of each grid point; `floor` where
-    none is (scoured down to the rigid bottom of the layer). The dp half-window keeps a
-    disordered but intact bed from showing one-bin holes."""
+    """The former bed measure, kept for comparison (max_scour_depth_particle_top): the
+    highest bed particle (+ dp/2) within dp of each grid point; `floor` where none is.
+    It counts any bed-fraction sediment above the bed, and its window scales with dp."""
     k = np.floor((x - (grid_x[0] - 0.5 * dp)) / dp).astype(np.int64)
     top = np.full(len(grid_x) + 2, -np.inf)
     for shift in (0, 1, 2):  # bins k-1, k, k+1 of grid point k (padded by one)
@@ -97,8 +98,15 @@ class Recorder:
         self.with_sediment = sim.model.rheology is not None
         if self.with_sediment and reach is not None:
             self.on_bed = (self.x >= reach[0]) & (self.x <= reach[1])
+            self.reach = reach
+            scour_reach = values["bed"]["scour_reach"]
+            self.in_scour_reach = self.on_bed & (
+                True if scour_reach is None else self.x <= reach[0] + scour_reach)
             sed_blocks = [b for b in values["fluid"].values() if b["phase"] == "sediment"]
             self.bed_floor = min(b["z"][0] for b in sed_blocks)
+            self.bed = BedSurface(self.x[self.on_bed], self.bed_floor,
+                                  values["bed"]["smoothing_length"], self.solids.values(),
+                                  self.length, values["tank"]["height"], self.periodic)
             self.bed_fraction = sim.model.rheology.bed_fraction
             self.susp_fraction = sim.model.rheology.suspension_fraction
             self.bed_initial = None
@@ -149,22 +157,35 @@ class Recorder:
         self._add(s, "n_held", int(np.sum(p.frozen[sed])))
         if self.on_bed is None:
             return
-        bed = sed & (p.cv >= self.bed_fraction)
-        zb = bed_top(p.x[bed], p.z[bed], self.x, self.dp, self.bed_floor)
-        zb = np.where(self.on_bed, zb, np.nan)
+        xs, zs = p.x[sed], p.z[sed]
+        zb = np.full(len(self.x), np.nan)
+        zb[self.on_bed] = self.bed.surface(xs, zs, p.mass[sed] / p.rho[sed])
+        top = p.is_fluid & (p.phase == SEDIMENT) & (p.cv >= self.bed_fraction)
+        top_zb = np.where(self.on_bed, bed_top(p.x[top], p.z[top], self.x, self.dp,
+                                               self.bed_floor), np.nan)
         if self.bed_initial is None:
             self.bed_initial = zb
+            self.top_initial = top_zb
             self._mark_deep_bed(p, sed)
         self._add(s, "deep_bed_displacement", self._deep_bed_displacement(p))
         scour = self.bed_initial - zb
         self._add(self.profiles, "bed_elevation", zb)
         self._add(self.profiles, "scour_depth", scour)
-        valid = np.isfinite(scour)
-        k = int(np.nanargmax(np.where(valid, scour, -np.inf)))
+        in_reach = np.where(self.in_scour_reach, scour, np.nan)
+        k = int(np.nanargmax(np.where(np.isfinite(in_reach), in_reach, -np.inf)))
         self._add(s, "max_scour_depth", float(scour[k]))
         self._add(s, "max_scour_x", float(self.x[k]))
-        self._add(s, "eroded_area", float(np.nansum(np.clip(scour, 0.0, None)) * self.dp))
-        self._add(s, "deposited_area", float(np.nansum(np.clip(-scour, 0.0, None)) * self.dp))
+        self._add(s, "eroded_area", float(np.nansum(np.clip(in_reach, 0.0, None)) * self.dp))
+        self._add(s, "deposited_area", float(np.nansum(np.clip(-in_reach, 0.0, None)) * self.dp))
+        self._add(s, "max_scour_depth_particle_top", float(np.nanmax(self.top_initial - top_zb)))
+        carried = self.bed.carried(xs, zs, zb[self.on_bed], self.reach)
+        vol = p.mass[sed][carried] / p.rho[sed][carried]
+        total = float(vol.sum())
+        self._add(s, "carried_sediment_area", total)
+        self._add(s, "carried_sediment_x",
+                  float(np.sum(vol * xs[carried]) / total) if total > 0 else np.nan)
+        self._add(s, "carried_sediment_z",
+                  float(np.sum(vol * zs[carried]) / total) if total > 0 else np.nan)
 
     def _mark_deep_bed(self, p, sed):
         """Remember the sediment particles of the lower half of the initial bed: they lie

@@ -8,6 +8,7 @@ warnings). Solids (tank walls and solid blocks) keep only the sites within
 `n_layers` of open space, so a thick floor costs no more than a thin one.
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -179,6 +180,20 @@ def build(values) -> Geometry:
     return Geometry(x=X[take].copy(), z=Z[take].copy(), phase=phase_site[take].copy(),
                     is_fluid=fluid[take].copy(), pressure=p[take].copy(), n_layers=nl,
                     solids=present, warnings=warnings)
+
+
+def perturbed(geometry, seed, amplitude, dp):
+    """The geometry with every fluid particle moved by a seeded uniform offset in
+    [-amplitude, amplitude] dp in x and in z: one realization of an ensemble. Walls stay
+    on the lattice; seed None leaves the lattice as it is."""
+    if seed is None or amplitude == 0.0:
+        return geometry
+    rng = np.random.default_rng(seed)
+    n = int(geometry.is_fluid.sum())
+    x, z = geometry.x.copy(), geometry.z.copy()
+    x[geometry.is_fluid] += rng.uniform(-amplitude, amplitude, n) * dp
+    z[geometry.is_fluid] += rng.uniform(-amplitude, amplitude, n) * dp
+    return dataclasses.replace(geometry, x=x, z=z)
 
 
 def _inside(X, Z, block):

@@ -27,12 +27,21 @@ VARIABLES = {
     "density_error_water_p999": ("1", "99.9th percentile of |rho/rho0 - 1| over water "
                                  "particles (the bulk; the max is one particle)"),
     "floor_pressure": ("Pa", "pressure at the probe point (Shepard interpolation)"),
-    "bed_elevation": ("m", "bed surface elevation (top of sediment with c_v >= bed fraction)"),
+    "bed_elevation": ("m", "bed surface elevation: 0.5 crossing of the kernel-smoothed "
+                      "sediment fraction of the connected bed (solver/bed.py)"),
     "scour_depth": ("m", "scour depth, initial minus current bed elevation (erosion > 0)"),
-    "max_scour_depth": ("m", "maximum scour depth over the bed grid"),
+    "max_scour_depth": ("m", "maximum scour depth S(t) over the scour reach"),
     "max_scour_x": ("m", "position of the maximum scour depth"),
-    "eroded_area": ("m2", "eroded area per unit width (integral of positive scour)"),
-    "deposited_area": ("m2", "deposited area per unit width (integral of negative scour)"),
+    "eroded_area": ("m2", "eroded area per unit width over the scour reach "
+                    "(integral of positive scour)"),
+    "deposited_area": ("m2", "deposited area per unit width over the scour reach "
+                       "(integral of negative scour)"),
+    "max_scour_depth_particle_top": ("m", "maximum scour depth by the former measure: top "
+                                     "bed-fraction particle of dp-wide bins, whole bed grid"),
+    "carried_sediment_area": ("m2", "volume per unit width of sediment that is not bed "
+                              "(above the bed surface by more than bed.smoothing_length)"),
+    "carried_sediment_x": ("m", "x of the centroid of the carried sediment"),
+    "carried_sediment_z": ("m", "z of the centroid of the carried sediment"),
     "n_suspended": ("1", "sediment particles in suspension (c_v below the suspension fraction)"),
     "n_held": ("1", "sediment particles held rigid as unyielded (sediment.unyielded = rigid)"),
     "deep_bed_displacement": ("m", "median displacement of the lower half of the initial "

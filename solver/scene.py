@@ -109,7 +109,21 @@ SCHEMA = {
         # rigid until it yields (rigid: see solver/rheology.py)
         "unyielded": Param("choice", "viscous", choices=("viscous", "rigid")),
     },
-    "bed": {"grid": Param("interval", None, optional=True)},
+    "bed": {
+        "grid": Param("interval", None, optional=True),
+        # the bed measure (solver/bed.py): kernel smoothing length of the sediment volume
+        # fraction, a fixed physical width (about six grain diameters of the PVC)
+        "smoothing_length": _pos(0.02, hi=0.2),
+        # m downstream of the start of the bed grid over which S(t) and the eroded and
+        # deposited areas are taken (short of an end-wall run-up); None: the whole grid
+        "scour_reach": Param("float", None, lo=0.0, optional=True),
+    },
+    # a seeded, physically negligible perturbation of the initial fluid positions: one
+    # realization of an ensemble (uniform in [-amplitude, amplitude] dp in x and z)
+    "realization": {
+        "seed": Param("int", None, lo=0.0, lo_closed=True, optional=True),
+        "amplitude": _nonneg(1e-3, hi=0.05),
+    },
 }
 BLOCKS = {
     "fluid": {"phase": Param("choice", "water", choices=("water", "sediment")),

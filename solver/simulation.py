@@ -10,7 +10,7 @@ from tqdm import tqdm
 from .cells import counting_sort, make_grid
 from .errors import StabilityError
 from .forces import gather_fields, interact, sps_stress
-from .geometry import SEDIMENT, WATER, build
+from .geometry import SEDIMENT, WATER, build, perturbed
 from .integrator import check_state, corrector, max_speed, predictor, time_step_limits
 from .model import build_model
 from .neighbours import NeighbourList, search_radius
@@ -25,7 +25,9 @@ class Simulation:
         self.scene = scene
         self.values = scene.values
         self.model = build_model(self.values)
-        self.geometry = build(self.values)
+        realization = self.values["realization"]
+        self.geometry = perturbed(build(self.values), realization["seed"],
+                                  realization["amplitude"], self.model.dp)
         self.p = Particles(self.geometry, self.model)
         tank = self.values["tank"]
         self.periodic = tank["periodic_x"]

@@ -114,9 +114,61 @@ def test_scour_zone_l2_sees_only_the_scour_zone(tmp_path):
     fine = _fake_run(tmp_path / "fine.nc", None)
     wall = _fake_run(tmp_path / "wall.nc", 2.8)
     zone = _fake_run(tmp_path / "zone.nc", 1.8)
-    table = ladder_table([("A", 0.005, fine), ("A", 0.01, wall),
-                          ("B", 0.005, fine), ("B", 0.01, zone)], 1.8, scour_reach=1.0)
+    table = ladder_table([("A", 0.005, 0, fine), ("A", 0.01, 0, wall),
+                          ("B", 0.005, 0, fine), ("B", 0.01, 0, zone)], 1.8, scour_reach=1.0)
     a, b = (table[(table.case == c) & (table.dp == 0.01)].iloc[0] for c in "AB")
     assert a.bed_l2_from_finest > 0.005 and a.bed_l2_scour_zone == 0.0
     assert b.bed_l2_scour_zone > b.bed_l2_from_finest > 0.005
     assert np.all(table[table.dp == 0.005][["bed_l2_from_finest", "bed_l2_scour_zone"]] == 0)
+
+
+def _levels():
+    """A manufactured ladder: S = 0.04 + 3 dp^2 (order 2, S_exact = 0.04) at three dp,
+    with a known ensemble spread at each level (2, 1, 0.5 mm, shrinking with dp) and a
+    cost per run of 10, 80, 640 s."""
+    import pandas as pd
+
+    rows = []
+    for dp, s, wall in ((0.02, 0.002, 10.0), (0.01, 0.001, 80.0), (0.005, 0.0005, 640.0)):
+        for r, e in enumerate((-1.0, 0.0, 1.0)):  # sample std of (-1, 0, 1) is 1
+            rows.append({"case": "A", "dp": dp, "realization": r, "particles": 1,
+                         "steps": 1, "wall_time_s": wall,
+                         "max_scour_depth": 0.04 + 3 * dp**2 + e * s})
+    return pd.DataFrame(rows)
+
+
+def test_ladder_summary_is_the_ensemble_of_each_level():
+    from solver.convergence import ladder_summary
+
+    levels = ladder_summary(_levels())
+    row = levels[levels.dp == 0.01].iloc[0]
+    assert row.realizations == 3 and row.max_scour_depth == pytest.approx(0.04 + 3e-4)
+    assert row.max_scour_depth_std == pytest.approx(0.001)
+    assert row.sampling_uncertainty == pytest.approx(4.302653 * 0.001 / math.sqrt(3),
+                                                     rel=1e-6)
+
+
+def test_budget_table_combines_the_two_errors():
+    """With an observed order, the discretisation error of a coarse level is its distance
+    from the extrapolated 0.04, of the finest its GCI; sampling is 1.96 s / sqrt(k); the
+    total their root sum of squares; k runs cost k times one. The recommendation for a
+    budget picks the least total that fits, and none below the cheapest run."""
+    from solver.convergence import budget_table, gci_table, ladder_summary, recommend
+
+    levels = ladder_summary(_levels())
+    gci = gci_table(levels, formal_order=2.0)
+    assert gci.kind[0] == "monotone" and gci.extrapolated[0] == pytest.approx(0.04)
+    assert gci.ensemble_std_finest[0] == pytest.approx(0.0005)
+    budget = budget_table(levels, gci)
+    assert len(budget) == 9
+    coarse = budget[(budget.dp == 0.02) & (budget.k == 2)].iloc[0]
+    assert coarse.discretisation == pytest.approx(3 * 0.02**2)
+    assert coarse.sampling == pytest.approx(1.96 * 0.002 / math.sqrt(2))
+    assert coarse.total == pytest.approx(math.hypot(coarse.discretisation, coarse.sampling))
+    assert coarse.cost_core_s == pytest.approx(20.0)
+    finest = budget[(budget.dp == 0.005) & (budget.k == 1)].iloc[0]
+    assert finest.discretisation == pytest.approx(gci.uncertainty[0])
+    rec = recommend(budget, [5.0, 100.0, 1e6])
+    assert list(rec.budget_core_s) == [100.0, 1e6]  # 5 core-s buys no run
+    fits = budget[budget.cost_core_s <= 100.0]
+    assert rec.iloc[0].total == pytest.approx(fits.total.min())

@@ -38,8 +38,15 @@ def assert_sound(sim, rec, water_density_error=0.03, bulk_only=False):
         if key in rec.series:
             m = series(rec, key)
             assert np.all(m == m[0]), key
+    centroid = ("carried_sediment_x", "carried_sediment_z")
     for key, values in rec.series.items():
-        assert np.all(np.isfinite(np.asarray(values, dtype=float))), key
+        if key not in centroid:
+            assert np.all(np.isfinite(np.asarray(values, dtype=float))), key
+    if "carried_sediment_area" in rec.series:
+        # the centroid of the carried sediment exists exactly where some is carried
+        carried = series(rec, "carried_sediment_area") > 0
+        for key in centroid:
+            assert np.array_equal(np.isfinite(series(rec, key)), carried), key
     assert np.all(np.isfinite(sim.p.x)) and np.all(np.isfinite(sim.p.z))
     peak = series(rec, "max_density_error_water").max()
     if bulk_only:

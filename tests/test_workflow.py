@@ -47,11 +47,22 @@ def finished(tmp_path_factory):
 
 def test_study_dataset_has_dimensions_and_provenance(finished):
     ds = xr.open_dataset(finished / "results" / "study.nc")
-    for dim, n in (("apron_length", 2), ("barrier_height", 2)):
+    for dim, n in (("apron_length", 2), ("barrier_height", 2), ("realization", 2)):
         assert ds.sizes[dim] == n
-    assert {"time", "x"} <= set(ds.dims)
-    assert ds.bed_elevation.dims == ("apron_length", "barrier_height", "time", "x")
-    assert ds.max_scour_depth.dims == ("apron_length", "barrier_height")
+    assert {"time", "x", "instant"} <= set(ds.dims)
+    assert ds.bed_elevation.dims == ("apron_length", "barrier_height", "realization", "time",
+                                     "x")
+    assert ds.max_scour_depth.dims == ("apron_length", "barrier_height", "realization")
+    for stat in ("mean", "std", "ci_low", "ci_high"):
+        assert ds[f"max_scour_depth_{stat}"].dims == ("apron_length", "barrier_height")
+    assert ds.max_scour_depth_at_instant_mean.dims == ("apron_length", "barrier_height",
+                                                       "instant")
+    # the ensemble statistics are those of the realizations (a check that can fail)
+    np.testing.assert_allclose(ds.max_scour_depth_mean, ds.max_scour_depth.mean("realization"))
+    assert np.all(ds.max_scour_depth_ci_low <= ds.max_scour_depth_mean)
+    # every run has its own seed, recorded
+    seeds = ds.seed.values.ravel()
+    assert len(set(seeds)) == seeds.size and np.all(seeds >= 0)
     for key in ("solver_version", "git_commit", "config_sha256", "history", "Conventions"):
         assert key in ds.attrs
     # the sediment model is part of the provenance (study_case holds unyielded bed rigid)
@@ -63,18 +74,28 @@ def test_study_dataset_has_dimensions_and_provenance(finished):
 
 
 def test_figures_exist_and_are_not_empty(finished):
-    figures = sorted((finished / "results" / "figures").glob("*.png"))
-    assert len(figures) == 5
-    assert all(f.stat().st_size > 10_000 for f in figures)
+    """Fig 5/6 (one per L), 7, 8, 9, S(t), the map and the close-up, PNG and PDF."""
+    figures = finished / "results" / "figures"
+    for kind in ("png", "pdf"):
+        files = sorted(figures.glob(f"*.{kind}"))
+        assert len(files) == 8, files
+        assert all(f.stat().st_size > 10_000 for f in files)
 
 
-def test_optimum_is_the_least_scour_case(finished):
+def test_optimum_is_the_least_ensemble_mean(finished):
     best = json.loads((finished / "results" / "optimum.json").read_text())
     ds = xr.open_dataset(finished / "results" / "study.nc")
-    table = ds.max_scour_depth
+    table = ds.max_scour_depth.mean("realization")
     assert best["max_scour_depth"] == pytest.approx(float(table.min()))
     assert float(table.sel(apron_length=best["apron_length"],
-                           barrier_height=best["barrier_height"])) == best["max_scour_depth"]
+                           barrier_height=best["barrier_height"])) == pytest.approx(
+                               best["max_scour_depth"])
+    assert best["realizations"] == 2 and best["figure_of_merit"] == "max_scour_depth"
+    prob = [c["probability"] for c in best["probability_least"]]
+    assert len(prob) == 4 and sum(prob) == pytest.approx(1.0)
+    same = {(c["apron_length"], c["barrier_height"]) for c in best["indistinguishable"]}
+    assert (best["apron_length"], best["barrier_height"]) in same
+    assert best["resolved"] == (len(same) == 1)
     if best["barrier_height"] > 0:
         assert best["ratio_L_over_H"] == pytest.approx(best["apron_length"]
                                                        / best["barrier_height"])
@@ -83,18 +104,43 @@ def test_optimum_is_the_least_scour_case(finished):
 
 
 def test_catalogue_has_one_row_per_run(finished):
-    import pandas as pd
-
     cat = pd.read_csv(finished / "results" / "catalogue.csv")
-    assert len(cat) == 4 and set(cat["status"]) == {"ok"}
-    for col in ("apron_length", "barrier_height", "dp", "particles", "steps", "wall_time_s",
-                "max_scour_depth", "solver_version"):
+    assert len(cat) == 8 and set(cat["status"]) == {"ok"}
+    for col in ("apron_length", "barrier_height", "realization", "seed", "dp", "particles",
+                "steps", "wall_time_s", "max_scour_depth", "solver_version"):
         assert col in cat
+    assert sorted(cat.realization.unique()) == [0, 1]
+
+
+def test_claims_table_is_computed(finished):
+    """results/claims.csv: a verdict per claim from the allowed three; the test grid
+    (H = 0, 50 mm) has the low-barrier claim at both L and the L-against-H claim."""
+    claims = pd.read_csv(finished / "results" / "claims.csv")
+    assert set(claims.verdict) <= {"holds", "refuted", "not resolved"}
+    low = claims[claims.claim.str.startswith("a low barrier")]
+    assert len(low) == 2 and np.all(np.isfinite(low.value))
+    assert (claims.claim.str.startswith("the apron length matters less")).sum() == 1
+
+
+def test_gather_refuses_a_run_of_another_case(finished, tmp_path):
+    """A case's run.nc replaced by another case's: gather stops naming the file and the
+    parameter, and the study database is not rewritten."""
+    from solver.study import gather
+
+    runs = finished / "results" / "runs"
+    other = runs / "L500_H50" / "r0" / "run.nc"
+    with pytest.raises(ValueError, match="apron.length"):
+        gather([(0.25, 0.0, 0, None, other)], (0.0, 0.3))
+    with pytest.raises(ValueError, match="realization.seed"):
+        gather([(0.5, 0.05, 0, 12345, other)], (0.0, 0.3))
+    with pytest.raises(ValueError, match="before the analysis window"):
+        gather([(0.5, 0.05, 0, None, other)], (0.0, 2.0))
 
 
 TINY_LADDER = """
 convergence:
   cases: [[500, 0]]
+  realizations: 2
   dp_um: [25000, 20000, 12500]
   profile_time: 0.3
   formal_order: 2.0
@@ -104,8 +150,9 @@ convergence:
 
 
 def test_convergence_target_on_a_tiny_ladder(finished):
-    """`snakemake convergence` end to end on a three-level ladder of 0.3 s runs: one table
-    row per level with its cost, the order/GCI row, the knob table, and the figures."""
+    """`snakemake convergence` end to end on a three-level ladder of 0.3 s runs, two
+    realizations a level: one table row per run and per level with its cost and spread,
+    the order/GCI row, the (dp, k) budget table, the knob table, and the figures."""
     (finished / "params" / "conv_test.yaml").write_text(TINY_LADDER)
     r = snakemake(finished, "convergence", "--cores", "2", *TEST_CONFIG,
                   "params/conv_test.yaml")
@@ -114,9 +161,16 @@ def test_convergence_target_on_a_tiny_ladder(finished):
     with xr.open_dataset(res / "convergence.nc") as ds:
         assert list(ds.dp.values) == [0.0125, 0.02, 0.025]
         assert np.all(ds.wall_time_s.values > 0) and np.all(ds.steps.values > 0)
+        assert np.all(ds.realizations.values == 2)
         for name in ("bed_l2_from_finest", "bed_l2_scour_zone"):
-            assert float(ds[name].sel(case="L500_H0", dp=0.0125)) == 0.0
             assert np.all(np.isfinite(ds[name].values))
+    runs = pd.read_csv(res / "convergence.csv")
+    assert len(runs) == 6 and sorted(set(runs.realization)) == [0, 1]
+    budget = pd.read_csv(res / "convergence_budget.csv")
+    assert len(budget) == 3 * 2  # three levels, k = 1, 2
+    k2 = budget[budget.k == 2].set_index("dp").cost_core_s
+    k1 = budget[budget.k == 1].set_index("dp").cost_core_s
+    np.testing.assert_allclose(k2, 2 * k1)  # k runs cost k times one
     gci = pd.read_csv(res / "convergence_gci.csv")
     assert list(gci.case) == ["L500_H0"] and gci.finest_dp[0] == 0.0125
     # at 0.3 s the surge has not yet scoured the bed (S = 0 on every level: 'converged');
@@ -129,26 +183,51 @@ def test_convergence_target_on_a_tiny_ladder(finished):
         assert (res / "figures" / f"{name}.png").stat().st_size > 10_000
 
 
+def test_refine_adds_cases_between_the_best(finished):
+    """`snakemake refine` on the test study (L = 250, 500 mm; H = 0, 50 mm at dp = 25 mm):
+    the apron length half way, 375 mm, is added at both heights (25 mm would be one
+    particle), run with the same K = 2, and gathered with the grid's cases as ordinary
+    rows of a study database with its own optimum."""
+    r = snakemake(finished, "refine", "--cores", "2", *TEST_CONFIG)
+    assert r.returncode == 0, r.stderr[-3000:]
+    res = finished / "results" / "refine"
+    added = pd.read_csv(res / "cases.tsv", sep="\t")
+    assert sorted(map(tuple, added.values.tolist())) == [(375.0, 0.0), (375.0, 50.0)]
+    ds = xr.open_dataset(res / "study.nc")
+    assert list(ds.apron_length.values) == [0.25, 0.375, 0.5]
+    assert ds.sizes["realization"] == 2
+    assert np.all(np.isfinite(ds.max_scour_depth.values))  # 3 x 2 cases, all run
+    base = xr.open_dataset(finished / "results" / "study.nc")
+    np.testing.assert_array_equal(base.max_scour_depth.values,
+                                  ds.max_scour_depth.sel(apron_length=[0.25, 0.5]).values)
+    best = json.loads((res / "optimum.json").read_text())
+    assert len(best["probability_least"]) == 6
+
+
 def test_nothing_to_redo_then_only_the_new_case(finished):
     r = snakemake(finished, "-n", *TEST_CONFIG)
     assert r.returncode == 0 and scheduled(r.stdout, "simulate") == 0, r.stdout[-2000:]
     grid = finished / "params" / "study_grid_test.tsv"
     grid.write_text(grid.read_text() + "750\t50\n")
     r = snakemake(finished, "-n", *TEST_CONFIG)
-    assert scheduled(r.stdout, "simulate") == 1, r.stdout[-2000:]
+    assert scheduled(r.stdout, "simulate") == 2, r.stdout[-2000:]  # K = 2 realizations
 
 
-def test_default_profile_schedules_fifteen_runs(tmp_path):
+def test_default_profile_schedules_fifteen_cases_times_k(tmp_path):
     project = project_copy(tmp_path)
     r = snakemake(project, "-n")
     assert r.returncode == 0, r.stderr[-2000:]
-    assert scheduled(r.stdout, "simulate") == 15
-    # 15 one-thread cases on 2 cores: seven pairs, and the last case of the grid alone
-    # on both cores instead of on one (fill_last_round)
+    assert scheduled(r.stdout, "simulate") == 15 * 3
+    # 45 one-thread runs on 2 cores: 22 pairs, and the last run of the list alone on
+    # both cores instead of on one (fill_last_round)
     r = snakemake(project, "-n", "--cores", "2")  # a dry run takes no cores from the profile
     jobs = re.findall(r"rule simulate:\n((?:\s+.*\n)+)", r.stdout)
     two = [j for j in jobs if re.search(r"^\s*threads: 2$", j, re.M)]
-    assert len(jobs) == 15 and len(two) == 1 and "case=L750_H100" in two[0]
+    assert len(jobs) == 45 and len(two) == 1
+    assert "case=L750_H100, realization=2" in two[0]
+    # K = 4: 60 runs fill every round, none takes both cores
+    r = snakemake(project, "-n", "--cores", "2", "--config", "realizations=4")
+    assert scheduled(r.stdout, "simulate") == 60 and "threads: 2" not in r.stdout
     r = snakemake(project, "-n", "--cores", "2", "--config", "fill_last_round=false")
     assert "threads: 2" not in r.stdout
 
@@ -168,5 +247,5 @@ def test_cluster_generic_profile_submits_and_completes(tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     ds = xr.open_dataset(project / "results" / "study.nc")
     for L, H in ((0.25, 0.0), (0.5, 0.05)):  # the two cases run; the others are NaN
-        assert np.isfinite(float(ds.max_scour_depth.sel(apron_length=L, barrier_height=H)))
-    assert int(np.isnan(ds.max_scour_depth.values).sum()) == 2
+        assert np.all(np.isfinite(ds.max_scour_depth.sel(apron_length=L, barrier_height=H)))
+    assert int(np.isnan(ds.max_scour_depth.values).sum()) == 2 * 2  # 2 cases x K = 2

@@ -25,6 +25,9 @@ solids:
 fluid:
   column: {phase: water, x: [0.0, dam.x], z: [floor.level, floor.level + column.height]}
   bed: {phase: sediment, x: [dam.x + apron.length, tank.length], z: [0.0, floor.level]}
+# the bed measure (solver/bed.py): S(t) and the areas over the first metre downstream of
+# the apron end, short of the end-wall run-up (0.25 m from the wall at L = 0.75 m)
+bed: {smoothing_length: 0.02, scour_reach: 1.0}
 resolution: {dp: 0.01}
 time: {t_end: 2.0, output_interval: 0.05}
 probe: {x: 0.5 * dam.x, z: floor.level}

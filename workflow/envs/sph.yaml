@@ -5,6 +5,7 @@ dependencies:
   - numba>=0.59
   - numpy>=1.26
   - pandas>=2.0
+  - scipy>=1.11
   - xarray>=2024.1
   - netcdf4>=1.6
   - matplotlib>=3.8

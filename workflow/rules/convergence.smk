@@ -1,15 +1,15 @@
 rule ladder_run:
-    """One level of the resolution ladder."""
+    """One realization of one level of the resolution ladder."""
     input:
         **SCENE_INPUTS,
     output:
-        run="results/convergence/ladder/{case}_dp{dp_um}/run.nc",
-        resolved="results/convergence/ladder/{case}_dp{dp_um}/scene.resolved.yaml",
+        run="results/convergence/ladder/{case}_dp{dp_um}/r{realization}/run.nc",
+        resolved="results/convergence/ladder/{case}_dp{dp_um}/r{realization}/scene.resolved.yaml",
     params:
         scene=config["scene"],
         dp=lambda w: int(w.dp_um) / 1e6,
         t_end=config["t_end"],
-        overrides=case_sets,
+        overrides=ladder_sets,
     # one thread a run, two runs at a time on 2 cores: the paper profile's mode (its
     # 5 mm level is then the paper's per-case time)
     threads: 1
@@ -19,9 +19,9 @@ rule ladder_run:
     conda:
         "../envs/sph.yaml"
     log:
-        "results/logs/ladder/{case}_dp{dp_um}.log",
+        "results/logs/ladder/{case}_dp{dp_um}_r{realization}.log",
     benchmark:
-        "results/benchmarks/ladder/{case}_dp{dp_um}.tsv"
+        "results/benchmarks/ladder/{case}_dp{dp_um}_r{realization}.tsv"
     script:
         "../scripts/simulate.py"
 
@@ -53,15 +53,19 @@ rule knob_run:
 
 
 rule convergence_tables:
-    """Ladder table, observed order and GCI, knob table, cost-against-error figure."""
+    """Ladder tables (per run and per level), observed order and GCI beside the ensemble
+    spread, the (dp, K) budget table, knob table, cost-against-uncertainty figure."""
     input:
-        ladder=[f"results/convergence/ladder/{c}_dp{d}/run.nc" for c, d in ladder_runs()],
+        ladder=[f"results/convergence/ladder/{c}_dp{d}/r{r}/run.nc"
+                for c, d, r in ladder_runs()],
         knobs=[f"results/convergence/knobs/{c}_dp{d}_cfl{f}_cs{s}/summary.json"
                for c, d, f, s in knob_runs()],
     output:
         netcdf="results/convergence.nc",
         ladder="results/convergence.csv",
+        levels="results/convergence_levels.csv",
         gci="results/convergence_gci.csv",
+        budget="results/convergence_budget.csv",
         knobs="results/knobs.csv",
         figure=report("results/figures/convergence_cost_vs_error.png",
                       caption="../report/convergence.rst", category="Speed and accuracy"),
@@ -71,6 +75,7 @@ rule convergence_tables:
         profile_time=config["convergence"]["profile_time"],
         formal_order=config["convergence"]["formal_order"],
         scour_reach=config["convergence"]["scour_reach"],
+        confidence=config["confidence"],
     conda:
         "../envs/sph.yaml"
     log:

@@ -6,8 +6,10 @@ rule gather:
         study="results/study.nc",
         catalogue="results/catalogue.csv",
     params:
-        cases=[(r.apron_length_mm / 1000, r.barrier_height_mm / 1000) for r in CASES.values()],
+        runs=gathered_runs(),
         window=config["analysis_window"],
+        instants=config["instants"],
+        confidence=config["confidence"],
         config=config,
     conda:
         "../envs/sph.yaml"
@@ -20,11 +22,18 @@ rule gather:
 
 
 rule optimum:
-    """The least-scour case and its apron-length-to-barrier-height ratio."""
+    """The least-scour case by the ensemble mean, its apron-length-to-barrier-height
+    ratio, the probability that each case is the least and the cases not
+    distinguishable from it."""
     input:
         study="results/study.nc",
     output:
         "results/optimum.json",
+    params:
+        figure_of_merit=config["figure_of_merit"],
+        instant=config["figure_of_merit_instant"],
+        confidence=config["confidence"],
+        margin=config["equivalence_margin"],
     conda:
         "../envs/sph.yaml"
     log:
@@ -33,3 +42,27 @@ rule optimum:
         "results/benchmarks/optimum.tsv"
     script:
         "../scripts/optimum.py"
+
+
+rule claims:
+    """The paper's claims (STUDY.md) tested on the study database: measured effect,
+    confidence interval and verdict."""
+    input:
+        study="results/study.nc",
+    output:
+        report("results/claims.csv", caption="../report/claims.rst", category="Claims"),
+    params:
+        figure_of_merit=config["figure_of_merit"],
+        instant=config["figure_of_merit_instant"],
+        confidence=config["confidence"],
+        peak_time=config["claims"]["peak_time"],
+        time_band=config["claims"]["time_band"],
+        margin=config["equivalence_margin"],
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/claims.log",
+    benchmark:
+        "results/benchmarks/claims.tsv"
+    script:
+        "../scripts/claims.py"

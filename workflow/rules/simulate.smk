@@ -1,10 +1,11 @@
 rule simulate:
-    """One SPH run of the study scene for one (apron length, barrier height)."""
+    """One SPH run of the study scene: one realization of one (apron length, barrier
+    height)."""
     input:
         **SCENE_INPUTS,
     output:
-        run="results/runs/{case}/run.nc",
-        resolved="results/runs/{case}/scene.resolved.yaml",
+        run="results/runs/{case}/r{realization}/run.nc",
+        resolved="results/runs/{case}/r{realization}/scene.resolved.yaml",
     params:
         scene=config["scene"],
         dp=config["dp"],
@@ -17,8 +18,8 @@ rule simulate:
     conda:
         "../envs/sph.yaml"
     log:
-        "results/logs/simulate/{case}.log",
+        "results/logs/simulate/{case}_r{realization}.log",
     benchmark:
-        "results/benchmarks/simulate/{case}.tsv"
+        "results/benchmarks/simulate/{case}_r{realization}.tsv"
     script:
         "../scripts/simulate.py"

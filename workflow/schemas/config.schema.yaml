@@ -12,6 +12,28 @@ properties:
     items: {type: number, minimum: 0}
     minItems: 2
     maxItems: 2
+  realizations: {type: integer, minimum: 1}
+  instants:
+    type: array
+    items: {type: number, minimum: 0}
+  figure_of_merit:
+    enum: [max_scour_depth, max_scour_depth_at_instant, eroded_area_at_instant]
+  figure_of_merit_instant: {type: [number, "null"], minimum: 0}
+  confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+  equivalence_margin: {type: number, minimum: 0}
+  claims:
+    type: object
+    properties:
+      peak_time: {type: number, minimum: 0}
+      time_band: {type: number, exclusiveMinimum: 0}
+    required: [peak_time, time_band]
+    additionalProperties: false
+  refine:
+    type: object
+    properties:
+      max_height_mm: {type: number, minimum: 0}
+    required: [max_height_mm]
+    additionalProperties: false
   profile_time: {type: number, minimum: 0}
   snapshot_times:
     type: array
@@ -34,6 +56,7 @@ properties:
       cases:
         type: array
         items: {type: array, items: {type: integer, minimum: 0}, minItems: 2, maxItems: 2}
+      realizations: {type: integer, minimum: 1}
       dp_um:
         type: array
         items: {type: integer, minimum: 500}
@@ -49,7 +72,8 @@ properties:
           cfl: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.4}}
           coefsound: {type: array, items: {type: number, exclusiveMinimum: 0}}
         required: [case, dp_um, cfl, coefsound]
-    required: [cases, dp_um, profile_time, formal_order, scour_reach, knobs]
-required: [scene, grid, dp, t_end, output_interval, analysis_window, profile_time,
+    required: [cases, realizations, dp_um, profile_time, formal_order, scour_reach, knobs]
+required: [scene, grid, dp, t_end, output_interval, analysis_window, realizations, instants,
+           figure_of_merit, figure_of_merit_instant, confidence, equivalence_margin, claims, refine, profile_time,
            snapshot_times, threads_per_case, fill_last_round, resources]
 additionalProperties: false

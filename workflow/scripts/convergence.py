@@ -7,29 +7,39 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from solver.convergence import gci_table, ladder_table  # noqa: E402
+from solver.convergence import (  # noqa: E402
+    budget_table,
+    gci_table,
+    ladder_summary,
+    ladder_table,
+)
 
 sm = snakemake  # noqa: F821
 sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
-runs = [(c, d / 1e6, p) for (c, d), p in zip(sm.params.ladder, sm.input.ladder,
-                                                strict=True)]
+runs = [(c, d / 1e6, r, p) for (c, d, r), p in zip(sm.params.ladder, sm.input.ladder,
+                                                   strict=True)]
 table = ladder_table(runs, sm.params.profile_time, sm.params.scour_reach)
 table.to_csv(sm.output.ladder, index=False)
-gci = gci_table(table, sm.params.formal_order)
+levels = ladder_summary(table, sm.params.confidence)
+levels.to_csv(sm.output.levels, index=False)
+gci = gci_table(levels, sm.params.formal_order)
 gci.to_csv(sm.output.gci, index=False)
-ds = xr.Dataset.from_dataframe(table.set_index(["case", "dp"]))
+budget = budget_table(levels, gci)
+budget.to_csv(sm.output.budget, index=False)
+ds = xr.Dataset.from_dataframe(levels.set_index(["case", "dp"]))
 units = {"particles": "1", "steps": "1", "wall_time_s": "s", "peak_rss_mb": "MB",
          "max_scour_depth": "m", "max_scour_time": "s", "max_scour_x": "m",
          "eroded_area": "m2", "bed_l2_from_finest": "m", "bed_l2_scour_zone": "m",
-         "dp": "m"}
+         "dp": "m", "realizations": "1", "max_scour_depth_std": "m",
+         "sampling_uncertainty": "m"}
 for name, u in units.items():
     if name in ds.variables:
         ds[name].attrs["units"] = u
-ds.attrs.update(Conventions="CF-1.8", title="resolution ladder of the study case",
+ds.attrs.update(Conventions="CF-1.8", title="resolution ladder of the study case "
+                "(ensemble means over the realizations of each level)",
                 gci=gci.to_json(orient="records"))
 ds.to_netcdf(sm.output.netcdf)
 rows = []
@@ -38,18 +48,13 @@ for (case, _, _, _), path in zip(sm.params.knobs, sm.input.knobs, strict=True):
         rows.append({"case": case, **json.load(f)})
 pd.DataFrame(rows).to_csv(sm.output.knobs, index=False)
 fig, ax = plt.subplots(figsize=(6, 4))
-for case, group in table.groupby("case"):
-    finest = group.loc[group.dp.idxmin()]
-    coarse = group[group.dp > finest.dp]
-    err = np.abs(coarse.max_scour_depth - finest.max_scour_depth) * 1000
-    ax.loglog(coarse.wall_time_s / 3600, np.maximum(err, 1e-3), "o-", label=case)
-    for _, r in coarse.iterrows():
-        ax.annotate(f"dp={r.dp * 1000:g} mm", (r.wall_time_s / 3600,
-                    max(abs(r.max_scour_depth - finest.max_scour_depth) * 1000, 1e-3)),
-                    fontsize=7)
-ax.set_xlabel("wall time of one case [h] (this machine)")
-ax.set_ylabel("|max scour - finest| [mm]")
+for (case, dp), group in budget.groupby(["case", "dp"]):
+    ax.loglog(group.cost_core_s / 3600, group.total * 1000, "o-", ms=3,
+              label=f"{case}, dp = {dp * 1000:g} mm (k = 1..{group.k.max()})")
+ax.set_xlabel("cost of k runs of one case [core-hours] (this machine, one thread a run)")
+ax.set_ylabel("total uncertainty of the mean S [mm]")
+ax.set_title("sqrt(discretisation^2 + sampling^2), 95 %", fontsize=8)
 ax.grid(alpha=0.3, which="both")
-ax.legend(fontsize=8)
+ax.legend(fontsize=6)
 fig.tight_layout()
 fig.savefig(sm.output.figure, dpi=150)

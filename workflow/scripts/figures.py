@@ -1,18 +1,24 @@
-"""Snakemake script: the study figures (STUDY.md Fig 5/6, 7, 8, 9 styles)."""
+"""Snakemake script: the study figures (STUDY.md Fig 5/6, 7, 8, 9 styles, S(t), the map
+of the figure of merit and the close-up of the scour hole), PNG and PDF."""
 
 import json
 import sys
 from pathlib import Path
 
 from solver.database import open_study
-from solver.plots import fig5_6, fig7, fig8, fig9
+from solver.plots import fig5_6, fig7, fig8, fig9, scour_history, scour_hole_closeup, scour_map
 
 sm = snakemake  # noqa: F821
 sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
 best = json.loads(Path(sm.input.optimum).read_text())
+fom = (sm.params.figure_of_merit, sm.params.instant)
 with open_study(sm.input.study) as ds:
-    pattern = str(Path(sm.output.snapshots[0]).parent / "fig5_6_snapshots_L{L}.png")
-    fig5_6(ds, sm.params.snapshot_times, pattern)
-    fig7(ds, sm.params.profile_time, sm.output.profiles)
-    fig8(ds, best, sm.output.vs_height)
-    fig9(ds, best, sm.output.vs_length)
+    ds = ds.load()
+pattern = str(Path(sm.output.snapshots[0]).parent / "fig5_6_snapshots_L{L}.png")
+fig5_6(ds, sm.params.snapshot_times, pattern)
+fig7(ds, sm.params.profile_time, sm.output.profiles)
+fig8(ds, best, sm.output.vs_height, *fom)
+fig9(ds, best, sm.output.vs_length, *fom)
+scour_history(ds, sm.output.history)
+scour_map(ds, best, sm.output.map, *fom)
+scour_hole_closeup(ds, sm.params.profile_time, sm.output.closeup)

@@ -1,4 +1,5 @@
-"""Snakemake script: Fig 8 / 9 with GCI error bars where the resolution ladder exists."""
+"""Snakemake script: Fig 8 / 9 with the discretisation uncertainty (GCI) beside the
+ensemble interval where the resolution ladder exists."""
 
 import json
 import sys
@@ -17,19 +18,15 @@ best = json.loads(Path(sm.input.optimum).read_text())
 gci = pd.read_csv(sm.input.gci)
 with open_study(sm.input.study) as ds:
     ds = ds.load()
-unc = np.full(ds.max_scour_depth.shape, np.nan)
-refined = []  # the finest ladder level of each case, with its GCI
+unc = np.full(ds.max_scour_depth_mean.shape, np.nan)
 for _, row in gci.iterrows():
     L_mm, H_mm = (int(v) for v in row.case[1:].split("_H"))
-    refined.append({"apron_length": L_mm / 1000, "barrier_height": H_mm / 1000,
-                    "max_scour_depth": row.f1, "uncertainty": row.uncertainty,
-                    "dp": row.finest_dp})
     i = np.nonzero(np.isclose(ds.apron_length.values, L_mm / 1000))[0]
     j = np.nonzero(np.isclose(ds.barrier_height.values, H_mm / 1000))[0]
     if not (len(i) and len(j)):
         continue
     # the study runs at a coarser dp than the ladder's finest level
-    study = float(ds.max_scour_depth[i[0], j[0]])
+    study = float(ds.max_scour_depth_mean[i[0], j[0]])
     if np.isfinite(row.extrapolated):
         unc[i[0], j[0]] = coarse_uncertainty(study, row.extrapolated, row.uncertainty)
     else:  # no observed order: the bar spans the finer levels instead
@@ -40,7 +37,5 @@ ds["max_scour_depth_uncertainty"] = (
      "(1.25 |S - S_extrapolated| + GCI of the finest ladder level; where the "
      "ladder shows no observed order, the distance to the farthest of its three finest "
      "levels)"})
-refined = pd.DataFrame(refined, columns=["apron_length", "barrier_height",
-                                        "max_scour_depth", "uncertainty", "dp"])
-fig8(ds, best, sm.output.vs_height, refined)
-fig9(ds, best, sm.output.vs_length, refined)
+fig8(ds, best, sm.output.vs_height)
+fig9(ds, best, sm.output.vs_length)

@@ -7,8 +7,9 @@ from solver.study import catalogue, gather
 
 sm = snakemake  # noqa: F821
 sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
-cases = [(L, H, path) for (L, H), path in zip(sm.params.cases, sm.input.runs, strict=True)]
-ds = gather(cases, sm.params.window, dict(sm.params.config))
+runs = [(*run, path) for run, path in zip(sm.params.runs, sm.input.runs, strict=True)]
+ds = gather(runs, sm.params.window, dict(sm.params.config), sm.params.instants,
+            sm.params.confidence)
 write_atomic(ds, sm.output.study)
-catalogue(cases).to_csv(sm.output.catalogue, index=False)
-print(f"gathered {len(cases)} runs", file=log)
+catalogue(runs).to_csv(sm.output.catalogue, index=False)
+print(f"gathered {len(runs)} runs", file=log)

@@ -1,0 +1,138 @@
+"""Ensemble statistics of the study's figures of merit (docs/uncertainty.md).
+
+Each case runs as K realizations that differ only in a seeded, negligible perturbation
+of the initial particle positions; the surge is chaotic, so each run is one sample of the
+case's figure of merit. Here: the ensemble mean, standard deviation and Student-t
+confidence interval of each case; the probability that each case is the least (a
+bootstrap over the realizations of every case); the cases not distinguishable from the
+least at the confidence level (Welch's two-sample t-test).
+"""
+
+import numpy as np
+import xarray as xr
+from scipy import stats
+
+CASE_DIMS = ("apron_length", "barrier_height")
+
+
+def t_interval(values, confidence=0.95, dim="realization"):
+    """Mean, sample standard deviation (ddof 1), and the Student-t confidence interval of
+    the mean over `dim`, ignoring NaN; with fewer than two samples std and interval are
+    NaN (one realization has no spread)."""
+    n = values.count(dim)
+    mean = values.mean(dim)
+    std = values.std(dim, ddof=1).where(n >= 2)
+    t = xr.apply_ufunc(lambda k: stats.t.ppf(0.5 + 0.5 * confidence, np.maximum(k - 1, 1)),
+                       n)
+    half = (t * std / np.sqrt(n)).where(n >= 2)
+    return mean, std, mean - half, mean + half, n
+
+
+def add_statistics(ds, names, confidence=0.95):
+    """<name>_mean, _std, _ci_low, _ci_high over realization for each name (CF
+    cell_methods say which statistic), and n_realizations (finite samples per case)."""
+    for name in names:
+        mean, std, lo, hi, _ = t_interval(ds[name], confidence)
+        units = ds[name].attrs.get("units", "1")
+        long_name = ds[name].attrs.get("long_name", name)
+        pct = f"{confidence * 100:g} %"
+        interval = f"end of the {pct} t-interval of the mean of"
+        for suffix, value, what, method in (
+                ("mean", mean, "ensemble mean of", "mean"),
+                ("std", std, "ensemble standard deviation of", "standard_deviation"),
+                ("ci_low", lo, f"lower {interval}", "mean"),
+                ("ci_high", hi, f"upper {interval}", "mean")):
+            ds[f"{name}_{suffix}"] = value.assign_attrs(
+                units=units, long_name=f"{what} {long_name}",
+                cell_methods=f"realization: {method}")
+    if names:
+        ds["n_realizations"] = ds[names[0]].count("realization").astype("int32").assign_attrs(
+            units="1", long_name="realizations with a finite value per case")
+    ds.attrs["confidence_level"] = confidence
+    return ds
+
+
+def case_samples(values):
+    """A DataArray (apron_length, barrier_height, realization) -> {(L, H): finite samples}."""
+    out = {}
+    for L in values.apron_length.values:
+        for H in values.barrier_height.values:
+            v = values.sel(apron_length=L, barrier_height=H).values
+            v = v[np.isfinite(v)]
+            if v.size:
+                out[(float(L), float(H))] = v
+    return out
+
+
+def mean_draws(samples, n_draws=10000, seed=0):
+    """Draws of every case's true mean given its K realizations: the sample mean plus
+    s / sqrt(K) times a Student-t variate of K - 1 degrees of freedom, the posterior of
+    a normal mean under the usual uninformative prior. Unlike resampling the
+    realizations (a bootstrap), it widens properly for K = 2 or 3. None where a case
+    has fewer than two realizations (no spread to draw from)."""
+    if any(v.size < 2 for v in samples.values()):
+        return None
+    rng = np.random.default_rng(seed)
+    return {key: v.mean() + v.std(ddof=1) / np.sqrt(v.size)
+            * rng.standard_t(v.size - 1, n_draws) for key, v in samples.items()}
+
+
+def probability_least(samples, n_draws=10000, seed=0):
+    """P(case has the least true mean): the fraction of draws of the case means
+    (mean_draws) in which the case is the least. None for every case where some case
+    has one realization."""
+    draws = mean_draws(samples, n_draws, seed)
+    if draws is None:
+        return dict.fromkeys(samples)
+    keys = list(draws)
+    wins = np.bincount(np.argmin(np.column_stack([draws[k] for k in keys]), axis=1),
+                       minlength=len(keys))
+    return {key: float(w) / n_draws for key, w in zip(keys, wins, strict=True)}
+
+
+def welch_p(a, b):
+    """Two-sided p-value of Welch's t-test that two cases have the same mean; NaN where
+    either has fewer than two samples; 1 where both have no spread and equal means."""
+    if a.size < 2 or b.size < 2:
+        return np.nan
+    if np.ptp(a) == 0 and np.ptp(b) == 0:
+        return 1.0 if np.mean(a) == np.mean(b) else 0.0
+    return float(stats.ttest_ind(a, b, equal_var=False).pvalue)
+
+
+def indistinguishable(samples, best, confidence=0.95, margin=0.0):
+    """The cases whose mean differs from the best case's by less than the confidence
+    level resolves (Welch p > 1 - confidence), or by less than `margin` whatever the
+    spread (a difference too small to matter or to measure), the best included; every
+    case where the test cannot be made (fewer than two realizations)."""
+    out = {}
+    best_mean = samples[best].mean()
+    for key, v in samples.items():
+        p = 1.0 if key == best else welch_p(samples[best], v)
+        # NaN (untestable) counts as not resolved
+        if not p <= 1.0 - confidence or abs(v.mean() - best_mean) < margin:
+            out[key] = p
+    return out
+
+
+def welch_interval(a, b, confidence=0.95):
+    """mean(a) - mean(b) and its Welch t-interval (NaN ends where either sample has
+    fewer than two values)."""
+    d = float(np.mean(a) - np.mean(b))
+    if a.size < 2 or b.size < 2:
+        return d, np.nan, np.nan
+    va, vb = np.var(a, ddof=1) / a.size, np.var(b, ddof=1) / b.size
+    se = np.sqrt(va + vb)
+    if se == 0:
+        return d, d, d
+    dof = (va + vb) ** 2 / (va**2 / (a.size - 1) + vb**2 / (b.size - 1))
+    half = stats.t.ppf(0.5 + 0.5 * confidence, dof) * se
+    return d, d - half, d + half
+
+
+def t_half(v, confidence=0.95):
+    """Half-width of the Student-t interval of the mean of the samples v (NaN for one)."""
+    if v.size < 2:
+        return np.nan
+    return float(stats.t.ppf(0.5 + 0.5 * confidence, v.size - 1) * np.std(v, ddof=1)
+                 / np.sqrt(v.size))

@@ -1,0 +1,58 @@
+"""Refinement of the study grid around its best cases (`snakemake --cores 2 refine`).
+
+The added cases lie between the grid points near the least scour: apron lengths half way
+between the apron lengths of the two best cases, barrier heights half way between the
+grid heights up to `max_height_mm`, each kept only where the particle lattice can hold
+it (a multiple of dp, at least two particles for a barrier) so that nothing is rounded.
+"""
+
+import math
+
+
+def case_name(L_mm, H_mm):
+    """L<mm>_H<mm>, a decimal millimetre written with 'p' (H37p5): no dots in paths."""
+    def text(v):
+        v = round(float(v), 3)
+        return f"{v:g}".replace(".", "p")
+
+    return f"L{text(L_mm)}_H{text(H_mm)}"
+
+
+def case_lengths_mm(name):
+    """The (apron length, barrier height) in mm of a case name (case_name's inverse)."""
+    L, H = name[1:].split("_H")
+    return float(L.replace("p", ".")), float(H.replace("p", "."))
+
+
+def on_lattice(length_mm, dp):
+    q = length_mm / 1000.0 / dp
+    return abs(q - round(q)) < 1e-6
+
+
+def refinement_cases(table, grid, dp, max_height_mm=50.0):
+    """table: rows with apron_length, barrier_height (m) and mean (the figure of merit's
+    ensemble mean) of the base study; grid: its (L_mm, H_mm) cases. Returns the sorted
+    (L_mm, H_mm) of the added cases (none that the grid has)."""
+    ranked = table.dropna(subset=["mean"]).sort_values("mean")
+    lengths = []
+    for L in ranked.apron_length:
+        if round(L * 1000, 3) not in lengths:
+            lengths.append(round(L * 1000, 3))
+        if len(lengths) == 2:
+            break
+    heights = sorted({h for _, h in grid})
+    low = [h for h in heights if h <= max_height_mm + 1e-9]
+    mid_H = [0.5 * (a + b) for a, b in zip(low, low[1:], strict=False)]
+    new_H = [h for h in mid_H if on_lattice(h, dp) and h >= 2 * dp * 1000 - 1e-9]
+    new_L = []
+    if len(lengths) == 2:
+        mid = 0.5 * (lengths[0] + lengths[1])
+        if on_lattice(mid, dp):
+            new_L = [mid]
+    out = set()
+    for L in lengths + new_L:
+        for H in low + new_H:
+            if (L, H) not in grid and not any(math.isclose(L, a) and math.isclose(H, b)
+                                              for a, b in grid):
+                out.add((L, H))
+    return sorted(out)

@@ -1,0 +1,68 @@
+"""Realizations: the seeded initial perturbation that makes the runs of an ensemble."""
+
+import numpy as np
+import pytest
+from conftest import run_scene, series
+
+from solver.geometry import build, perturbed
+from solver.scene import load_scene
+from solver.simulation import Simulation
+
+DP = 0.025
+SCENE = ["barrier.height=0.05"]
+
+
+def geometry(seed, amplitude=1e-3):
+    values = load_scene("study_case", SCENE + [f"realization.amplitude={amplitude}"],
+                        dp=DP).values
+    return perturbed(build(values), seed, amplitude, DP)
+
+
+def test_perturbation_moves_fluid_only_within_its_amplitude():
+    lattice = geometry(None)
+    one = geometry(7)
+    fluid = lattice.is_fluid
+    dx, dz = one.x - lattice.x, one.z - lattice.z
+    assert np.all(dx[~fluid] == 0) and np.all(dz[~fluid] == 0)  # walls stay
+    for d in (dx[fluid], dz[fluid]):
+        assert np.abs(d).max() <= 1e-3 * DP
+        assert np.abs(d).max() > 0.9e-3 * DP  # uniform in [-a, a]: the ends are reached
+        assert abs(d.mean()) < 1e-4 * DP  # no drift: ~a / sqrt(3 n) of a uniform mean
+
+
+def test_same_seed_same_realization_other_seed_other():
+    a, b, c = geometry(7), geometry(7), geometry(8)
+    assert np.array_equal(a.x, b.x) and np.array_equal(a.z, b.z)
+    assert not np.array_equal(a.x, c.x)
+
+
+def test_seed_is_recorded_and_the_runs_are_two_samples_of_one_case():
+    """Two realizations of the study case, 0.6 s at dp = 0.025: identical masses (the
+    perturbation moves particles, it creates none), initial energies within the
+    perturbation's order (1e-3 dp of a 0.35 m column: ~1e-4 relative), and histories
+    that are not identical (otherwise the ensemble would have no spread to measure)."""
+    runs = []
+    for seed in (1, 2):
+        sim, rec, _ = run_scene("study_case", SCENE + [f"realization.seed={seed}"], dp=DP,
+                                t_end=0.6)
+        assert sim.scene.get("realization.seed") == seed
+        runs.append(rec)
+    for key in ("water_mass", "sediment_mass"):
+        assert np.array_equal(series(runs[0], key), series(runs[1], key))
+    e0 = [series(r, "potential_energy")[0] for r in runs]
+    assert e0[0] == pytest.approx(e0[1], rel=1e-4)
+    assert not np.array_equal(series(runs[0], "kinetic_energy"),
+                              series(runs[1], "kinetic_energy"))
+
+
+def test_amplitude_out_of_range_is_refused():
+    from solver.errors import InputError
+
+    with pytest.raises(InputError) as err:
+        load_scene("study_case", ["realization.amplitude=0.5"])
+    assert err.value.parameter == "realization.amplitude"
+
+
+def test_no_seed_is_the_lattice():
+    sim = Simulation(load_scene("study_case", SCENE, dp=DP))
+    assert np.allclose(sim.p.x / DP - 0.5, np.round(sim.p.x / DP - 0.5), atol=1e-9)
