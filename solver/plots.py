@@ -241,9 +241,13 @@ def _scour_lines(ds, out, along, over, best, name, instant):
     markers = dict(zip(sorted(ds.apron_length.values), "osD^v", strict=False))
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(WIDTH / 2, 2.8))
+        # the lines side by side, so that their error bars do not hide each other
+        values = sorted(table[over].unique())
+        step = 2.0 if along == "barrier_height" else 0.012
+        dodge = {v: (k - 0.5 * (len(values) - 1)) * step for k, v in enumerate(values)}
         for k, (value, group) in enumerate(table.groupby(over)):
             group = group.sort_values(along)
-            x = _on_axis(group[along], along)
+            x = _on_axis(group[along], along) + dodge[value]
             y = group["mean"] * scale
             err = np.vstack([y - group["ci_low"] * scale, group["ci_high"] * scale - y])
             style = ({"color": f"C{k}", "marker": markers[value]} if over == "apron_length"
@@ -255,21 +259,23 @@ def _scour_lines(ds, out, along, over, best, name, instant):
             unc = ds.max_scour_depth_uncertainty.to_dataframe().reset_index().dropna()
             if len(unc):
                 merged = unc.merge(table, on=["apron_length", "barrier_height"])
-                ax.errorbar(_on_axis(merged[along], along), merged["mean"] * scale,
+                ax.errorbar(_on_axis(merged[along], along) + merged[over].map(dodge),
+                            merged["mean"] * scale,
                             yerr=merged["max_scour_depth_uncertainty"] * scale, fmt="none",
                             ecolor="0.5", elinewidth=3, alpha=0.4,
                             label="discretisation uncertainty (ladder)")
         same = best.get("indistinguishable", [])
         if best.get("resolved"):
-            ax.plot(_on_axis(best[along], along), best["value"] * scale, "k*", ms=11,
-                    label="optimum (resolved)")
+            ax.plot(_on_axis(best[along], along) + dodge[best[over]], best["value"] * scale,
+                    "k*", ms=11, label="optimum (resolved)")
         elif same:
-            pts = pd_points(same, along, scale)
+            pts = pd_points(same, along, over, dodge, scale)
             ax.plot(pts[0], pts[1], "o", mfc="none", mec="r", ms=9,
                     label="not distinguishable from the least")
             ax.set_title("optimum not resolved", color="r")
         ax.set_xlabel("barrier height H [mm]" if along == "barrier_height"
                       else "apron length L [m]")
+        ax.set_xticks(_on_axis(np.asarray(sorted(table[along].unique())), along))
         ax.set_ylabel(f"{_fom_label(name, instant)} [{unit}]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6)
@@ -280,8 +286,9 @@ def _scour_lines(ds, out, along, over, best, name, instant):
         _save(fig, out)
 
 
-def pd_points(cases, along, scale):
-    xs = [_on_axis(c[along], along) for c in cases]
+def pd_points(cases, along, over, dodge, scale):
+    """(x, y) of the given cases on a figure whose lines are side by side by `dodge`."""
+    xs = [_on_axis(c[along], along) + dodge[c[over]] for c in cases]
     return xs, [c["mean"] * scale for c in cases]
 
 
