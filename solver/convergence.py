@@ -173,9 +173,11 @@ def gci_table(table, formal_order=None):
 
 
 def discretisation_error(summary, gci):
-    """Per (case, dp): the estimated discretisation error of the ensemble mean: the
-    distance from the Richardson-extrapolated value where the ladder has an observed
-    order (the finest level: its GCI), else the distance from the finest level's mean
+    """Per (case, dp): the estimated discretisation uncertainty of the ensemble mean.
+    Where the ladder has an observed order: the GCI at the finest level, and at a coarser
+    one coarse_uncertainty (1.25 x its distance from the extrapolated value plus the
+    finest level's GCI), so that the estimate never favours a coarser level for the
+    safety factor the finest one carries. Else the distance from the finest level's mean
     (the finest level's own error is then unknown: NaN)."""
     out = []
     for _, row in summary.iterrows():
@@ -183,8 +185,9 @@ def discretisation_error(summary, gci):
         ext = float(g.extrapolated.iloc[0]) if len(g) else np.nan
         finest = summary[summary.case == row.case].dp.min()
         if np.isfinite(ext) and g.kind.iloc[0] in ("monotone", "converged"):
-            err = (float(g.uncertainty.iloc[0]) if row.dp == finest
-                   else abs(row.max_scour_depth - ext))
+            fine = float(g.uncertainty.iloc[0])
+            err = fine if row.dp == finest else coarse_uncertainty(row.max_scour_depth,
+                                                                     ext, fine)
         else:
             ref = summary[(summary.case == row.case) & (summary.dp == finest)]
             err = (np.nan if row.dp == finest
@@ -211,16 +214,16 @@ def budget_table(summary, gci, z=1.96):
 
 
 def recommend(budget, budgets_core_s):
-    """For each budget (core-seconds per case): the (dp, k) of least total uncertainty
-    that fits, over the cases of the budget table (worst case of the cases)."""
-    worst = budget.groupby(["dp", "k"]).agg(cost_core_s=("cost_core_s", "max"),
-                                            total=("total", "max")).reset_index()
-    worst = worst[np.isfinite(worst.total)]
+    """For each case and budget (core-seconds per case): the (dp, k) of least total
+    uncertainty that fits; levels whose uncertainty is unknown are left out."""
     rows = []
-    for b in budgets_core_s:
-        fits = worst[worst.cost_core_s <= b]
-        if len(fits):
-            best = fits.loc[fits.total.idxmin()]
-            rows.append({"budget_core_s": b, "dp": best.dp, "k": int(best.k),
-                         "cost_core_s": best.cost_core_s, "total": best.total})
+    known = budget[np.isfinite(budget.total)]
+    for case, group in known.groupby("case"):
+        for b in budgets_core_s:
+            fits = group[group.cost_core_s <= b]
+            if len(fits):
+                best = fits.loc[fits.total.idxmin()]
+                rows.append({"case": case, "budget_core_s": b, "dp": best.dp,
+                             "k": int(best.k), "cost_core_s": best.cost_core_s,
+                             "total": best.total})
     return pd.DataFrame(rows)

@@ -149,10 +149,11 @@ def test_ladder_summary_is_the_ensemble_of_each_level():
 
 
 def test_budget_table_combines_the_two_errors():
-    """With an observed order, the discretisation error of a coarse level is its distance
-    from the extrapolated 0.04, of the finest its GCI; sampling is 1.96 s / sqrt(k); the
-    total their root sum of squares; k runs cost k times one. The recommendation for a
-    budget picks the least total that fits, and none below the cheapest run."""
+    """With an observed order, the discretisation uncertainty of the finest level is its
+    GCI, of a coarse level 1.25 x its distance from the extrapolated 0.04 plus that GCI;
+    sampling is 1.96 s / sqrt(k); the total their root sum of squares; k runs cost k
+    times one. The recommendation for a budget picks the least total that fits, and
+    none below the cheapest run."""
     from solver.convergence import budget_table, gci_table, ladder_summary, recommend
 
     levels = ladder_summary(_levels())
@@ -162,7 +163,7 @@ def test_budget_table_combines_the_two_errors():
     budget = budget_table(levels, gci)
     assert len(budget) == 9
     coarse = budget[(budget.dp == 0.02) & (budget.k == 2)].iloc[0]
-    assert coarse.discretisation == pytest.approx(3 * 0.02**2)
+    assert coarse.discretisation == pytest.approx(1.25 * 3 * 0.02**2 + gci.uncertainty[0])
     assert coarse.sampling == pytest.approx(1.96 * 0.002 / math.sqrt(2))
     assert coarse.total == pytest.approx(math.hypot(coarse.discretisation, coarse.sampling))
     assert coarse.cost_core_s == pytest.approx(20.0)
@@ -172,3 +173,6 @@ def test_budget_table_combines_the_two_errors():
     assert list(rec.budget_core_s) == [100.0, 1e6]  # 5 core-s buys no run
     fits = budget[budget.cost_core_s <= 100.0]
     assert rec.iloc[0].total == pytest.approx(fits.total.min())
+    # with every level affordable, the finest level wins here (its GCI is below the
+    # coarser levels' errors by construction of coarse_uncertainty)
+    assert rec.iloc[1].dp == 0.005
