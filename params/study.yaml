@@ -1,4 +1,4 @@
-# The apron / end-barrier study of shared/design/STUDY.md (Parizadeh & Akbari 2022).
+# The apron / end-barrier study (Parizadeh & Akbari 2022; README, docs/).
 # Validated against workflow/schemas/config.schema.yaml; profiles in workflow/profiles/
 # override the resolution and times (default: this file; paper: dp = 0.005; test: tiny).
 scene: study_case

@@ -1,7 +1,15 @@
 """Two-phase (water + saturated sediment) weakly compressible SPH solver, 2-D.
 
-The model is specified in shared/design/PHYSICS.md; equation tags (S1...) in the
-code refer to that document.
+Equation tags (S1...) in the code refer to the project's physics specification; the bed
+and scour measures are described in docs/bed_measure.md, the ensembles in
+docs/uncertainty.md.
 """
+
+from importlib.resources import files
+
+
+def reference_data(name):
+    """A reference data file shipped with the package (solver/data/), as a path."""
+    return files("solver.data") / name
 
 __version__ = "0.1.0"

@@ -13,6 +13,7 @@ import numba
 import pandas as pd
 import yaml
 
+from . import reference_data
 from .errors import InputError, StabilityError
 
 EXIT_INPUT = 2
@@ -186,10 +187,9 @@ def parser():
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.add_argument("--compare-pysph", action="store_true",
                    help="PySPH 1.0b2's dam_break_2d against our dam_break_ko, same dx")
-    b.add_argument("--ko-data", default=str(Path(__file__).resolve().parent.parent.parent
-                                            / "shared" / "data"
-                                            / "koshizuka_oka_1996_front.csv"),
-                   help="Koshizuka & Oka front data for --compare-pysph")
+    b.add_argument("--ko-data", default=str(reference_data("koshizuka_oka_1996_front.csv")),
+                   help="Koshizuka & Oka front data for --compare-pysph (default: the "
+                        "copy shipped with the package)")
     b.set_defaults(func=cmd_bench)
     q = sub.add_parser("query", help="print a selection of a study or run dataset")
     q.add_argument("results", metavar="RESULTS.nc")

@@ -1,4 +1,3 @@
-import os
 from pathlib import Path
 
 import numpy as np
@@ -6,16 +5,15 @@ import pandas as pd
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-SHARED = Path(os.environ.get("SHARED_DIR", ROOT.parent / "shared"))
 
 
 @pytest.fixture(scope="session")
 def ko_data():
-    """Koshizuka & Oka (1996) front positions: T = t sqrt(2g/L), Z = x/L."""
-    path = SHARED / "data" / "koshizuka_oka_1996_front.csv"
-    if not path.exists():
-        pytest.skip(f"reference data not found at {path}")
-    return pd.read_csv(path, comment="#")
+    """Koshizuka & Oka (1996) front positions: T = t sqrt(2g/L), Z = x/L (shipped with
+    the package, solver/data/)."""
+    from solver import reference_data
+
+    return pd.read_csv(reference_data("koshizuka_oka_1996_front.csv"), comment="#")
 
 
 def run_scene(name, overrides=(), dp=None, t_end=None, every=None):
