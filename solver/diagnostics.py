@@ -157,10 +157,10 @@ class Recorder:
         self._add(s, "n_held", int(np.sum(p.frozen[sed])))
         if self.on_bed is None:
             return
-        xs, zs = p.x[sed], p.z[sed]
+        xs, zs, vol = p.x[sed], p.z[sed], p.mass[sed] / p.rho[sed]
         zb = np.full(len(self.x), np.nan)
-        zb[self.on_bed] = self.bed.surface(xs, zs, p.mass[sed] / p.rho[sed])
-        top = p.is_fluid & (p.phase == SEDIMENT) & (p.cv >= self.bed_fraction)
+        zb[self.on_bed] = self.bed.surface(xs, zs, vol)
+        top = sed & (p.cv >= self.bed_fraction)
         top_zb = np.where(self.on_bed, bed_top(p.x[top], p.z[top], self.x, self.dp,
                                                self.bed_floor), np.nan)
         if self.bed_initial is None:
@@ -179,13 +179,11 @@ class Recorder:
         self._add(s, "deposited_area", float(np.nansum(np.clip(-in_reach, 0.0, None)) * self.dp))
         self._add(s, "max_scour_depth_particle_top", float(np.nanmax(self.top_initial - top_zb)))
         carried = self.bed.carried(xs, zs, zb[self.on_bed], self.reach)
-        vol = p.mass[sed][carried] / p.rho[sed][carried]
-        total = float(vol.sum())
+        total = float(vol[carried].sum())
         self._add(s, "carried_sediment_area", total)
-        self._add(s, "carried_sediment_x",
-                  float(np.sum(vol * xs[carried]) / total) if total > 0 else np.nan)
-        self._add(s, "carried_sediment_z",
-                  float(np.sum(vol * zs[carried]) / total) if total > 0 else np.nan)
+        for name, coord in (("carried_sediment_x", xs), ("carried_sediment_z", zs)):
+            self._add(s, name, float(np.sum(vol[carried] * coord[carried]) / total)
+                      if total > 0 else np.nan)
 
     def _mark_deep_bed(self, p, sed):
         """Remember the sediment particles of the lower half of the initial bed: they lie
