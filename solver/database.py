@@ -83,7 +83,8 @@ def max_scour_table(ds) -> pd.DataFrame:
         if extra in ds:
             v = ds[extra]
             v = v.mean("realization") if "realization" in v.dims else v
-            table[extra] = v.transpose("apron_length", "barrier_height").values.ravel()
+            table = table.merge(v.to_dataframe(name=extra)[[extra]].reset_index(),
+                                on=["apron_length", "barrier_height"], how="left")
     return table
 
 

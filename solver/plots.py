@@ -269,7 +269,7 @@ def _scour_lines(ds, out, along, over, best, name, instant):
             ax.plot(_on_axis(best[along], along) + dodge[best[over]], best["value"] * scale,
                     "k*", ms=11, label="optimum (resolved)")
         elif same:
-            pts = pd_points(same, along, over, dodge, scale)
+            pts = _ring_points(same, along, over, dodge, scale)
             ax.plot(pts[0], pts[1], "o", mfc="none", mec="r", ms=9,
                     label="not distinguishable from the least")
             ax.set_title("optimum not resolved", color="r")
@@ -286,7 +286,7 @@ def _scour_lines(ds, out, along, over, best, name, instant):
         _save(fig, out)
 
 
-def pd_points(cases, along, over, dodge, scale):
+def _ring_points(cases, along, over, dodge, scale):
     """(x, y) of the given cases on a figure whose lines are side by side by `dodge`."""
     xs = [_on_axis(c[along], along) + dodge[c[over]] for c in cases]
     return xs, [c["mean"] * scale for c in cases]
