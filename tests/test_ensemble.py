@@ -93,7 +93,7 @@ def test_a_tie_comes_out_not_resolved():
     prob = {(c["apron_length"], c["barrier_height"]): c["probability"]
             for c in best["probability_least"]}
     # each of the two equal cases would get one half if they alone competed; the third
-    # 25 mm case (6 mm worse, 3.5 standard errors of a K = 3 mean at 3 mm spread) takes
+    # 25 mm case (5 mm worse, 2.9 standard errors of a K = 3 mean at 3 mm spread) takes
     # a little, so a tenth is a floor that only a case clearly worse than the best fails
     assert prob[(0.25, 0.025)] > 0.1 and prob[(0.5, 0.025)] > 0.1
     assert best["statement"].startswith("not resolved")
