@@ -5,6 +5,7 @@ import numpy as np
 from .bed import BedSurface
 from .geometry import SEDIMENT, WATER
 from .kernel import kernel_array
+from .yielding import HOLDS, RELEASES, REMOVED_ABS, REMOVED_KE, REMOVED_PX
 
 BULK_QUANTILE = 0.999  # density_error_water_p999: all but the most compressed 0.1 %
 
@@ -84,6 +85,7 @@ class Recorder:
     """Collects the diagnostics of one run; `sample` is the Simulation output hook."""
 
     def __init__(self, sim):
+        self.sim = sim
         values = sim.values
         self.dp = sim.model.dp
         self.length = values["tank"]["length"]
@@ -155,6 +157,16 @@ class Recorder:
         self._add(s, "sediment_mass", float(np.sort(p.mass[sed]).sum()))
         self._add(s, "n_suspended", int(np.sum(p.cv[sed] < self.susp_fraction)))
         self._add(s, "n_held", int(np.sum(p.frozen[sed])))
+        m = p.mass[sed]
+        self._add(s, "sediment_momentum_x", float(np.sum(m * p.vx[sed])))
+        self._add(s, "sediment_momentum_abs",
+                  float(np.sum(m * np.hypot(p.vx[sed], p.vz[sed]))))
+        tally = self.sim.hold_tally
+        for name, k in (("n_releases", RELEASES), ("n_holds", HOLDS)):
+            self._add(s, name, int(tally[k]))
+        self._add(s, "hold_removed_momentum_x", float(tally[REMOVED_PX]))
+        self._add(s, "hold_removed_momentum_abs", float(tally[REMOVED_ABS]))
+        self._add(s, "hold_removed_energy", float(tally[REMOVED_KE]))
         if self.on_bed is None:
             return
         xs, zs, vol = p.x[sed], p.z[sed], p.mass[sed] / p.rho[sed]

@@ -11,7 +11,7 @@ from .errors import InputError
 from .forces import ForceParams
 from .geometry import SEDIMENT, has_water, rest_density
 from .kernel import alpha_d, smoothing_length
-from .rheology import RheologyParams, drucker_prager
+from .rheology import RheologyParams, drucker_prager, soulsby_whitehouse_shields
 
 
 @dataclass(frozen=True)
@@ -49,6 +49,15 @@ def reference_depth(values) -> float:
     return max(b["z"][1] - b["z"][0] for b in blocks)
 
 
+def critical_stress(sed, rho_w, mu_w, g_abs) -> float:
+    """tau_c = theta_c (rho_s - rho_w) g d of a surface grain under water (Pa)."""
+    theta = sed["critical_shields"]
+    s = sed["density"] / rho_w
+    if theta is None:
+        theta = soulsby_whitehouse_shields(sed["grain_diameter"], s, mu_w / rho_w, g_abs)
+    return theta * (sed["density"] - rho_w) * g_abs * sed["grain_diameter"]
+
+
 def build_model(values) -> Model:
     ph = values["physics"]
     dp = values["resolution"]["dp"]
@@ -70,16 +79,33 @@ def build_model(values) -> Model:
     rho0 = np.array([rho_w, rho_s])
     b = np.array([tait_b(c0, r, gamma) for r in rho0])
     mu_b = sed["bingham_viscosity"] if sed else mu_w
-    mu0 = sed["mu0_factor"] * mu_b if sed else mu_w
+    rigid = bool(sed) and sed["unyielded"] == "rigid"
+    mu0 = sed["released_mu0_factor" if rigid else "mu0_factor"] * mu_b if sed else mu_w
     mu = np.array([mu_w, mu0])
     rheology = None
     if with_sediment:
-        alpha_phi, kappa_c = drucker_prager(sed["friction_angle_deg"], sed["cohesion"])
+        tan_phi = math.tan(math.radians(sed["friction_angle_deg"]))
+        if sed["yield_criterion"] == "drucker_prager":
+            yield_slope, yield_intercept = drucker_prager(sed["friction_angle_deg"],
+                                                          sed["cohesion"])
+            yield_slope *= 3.0
+        else:
+            yield_slope, yield_intercept = tan_phi, sed["cohesion"]
+        saturated = has_water(values)
         rheology = RheologyParams(
-            alpha_phi=alpha_phi, kappa_c=kappa_c, mu_bingham=mu_b, mu0=mu0, mu_water=mu_w,
+            yield_slope=yield_slope, yield_intercept=yield_intercept, mu_bingham=mu_b,
+            mu0=mu0, mu_water=mu_w,
             suspension_fraction=sed["suspension_fraction"], bed_fraction=sed["bed_fraction"],
-            rho_water=rho_w, rho_sediment=rho_s, g_abs=abs(g), saturated=has_water(values),
-            rigid_unyielded=sed["unyielded"] == "rigid")
+            rho_water=rho_w, rho_sediment=rho_s, g_abs=abs(g), saturated=saturated,
+            rigid_unyielded=rigid,
+            tan_phi=tan_phi,
+            cohesion=sed["cohesion"],
+            rho_buoyant=rho_s - rho_w if saturated else rho_s,
+            critical_stress=critical_stress(sed, rho_w, mu_w, abs(g)) if saturated else 0.0,
+            rest_speed=sed["rest_speed"], hold_ratio=sed["hold_ratio"],
+            surface_smoothing=sed["surface_smoothing"], shear_height=sed["shear_height"],
+            roughness=sed["roughness_factor"] * sed["grain_diameter"],
+            von_karman=ph["von_karman"])
     diffusion = ph["density_diffusion"]
     delta_coef = 0.0 if diffusion == "none" else 2.0 * ph["delta"] * h * c0
     fp = ForceParams(

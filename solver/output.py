@@ -44,6 +44,15 @@ VARIABLES = {
     "carried_sediment_z": ("m", "z of the centroid of the carried sediment"),
     "n_suspended": ("1", "sediment particles in suspension (c_v below the suspension fraction)"),
     "n_held": ("1", "sediment particles held rigid as unyielded (sediment.unyielded = rigid)"),
+    "sediment_momentum_x": ("kg m s-1 m-1", "x-momentum of the sediment per unit width"),
+    "sediment_momentum_abs": ("kg m s-1 m-1", "sum of m |u| over the sediment per unit width"),
+    "n_releases": ("1", "releases of held sediment particles so far (cumulative)"),
+    "n_holds": ("1", "holds of released sediment particles so far (cumulative)"),
+    "hold_removed_momentum_x": ("kg m s-1 m-1", "x-momentum removed by holds so far "
+                                "(cumulative, per unit width)"),
+    "hold_removed_momentum_abs": ("kg m s-1 m-1", "sum of m |u| removed by holds so far "
+                                  "(cumulative, per unit width)"),
+    "hold_removed_energy": ("J m-1", "kinetic energy removed by holds so far (cumulative)"),
     "deep_bed_displacement": ("m", "median displacement of the lower half of the initial "
                               "bed: creep of unyielded sediment"),
     "step_count": ("1", "time steps taken so far"),
@@ -109,6 +118,7 @@ def build_dataset(sim, recorder) -> xr.Dataset:
     })
     for k, v in sim.criterion_counts.items():
         attrs[f"dt_limit_{k}_steps"] = v
+        attrs[f"dt_limit_{k}_fraction"] = v / sim.steps if sim.steps else 0.0
     if sim.geometry.warnings:
         attrs["geometry_warnings"] = "; ".join(sim.geometry.warnings)
     ds.attrs = attrs

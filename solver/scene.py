@@ -71,6 +71,7 @@ PHYSICS = {
     "boundary_layers": Param("int", None, lo=1.0, hi=10.0, lo_closed=True, optional=True),
     "mach_warning": _pos(0.1, hi=1.0),
     "density_limits": Param("interval", [0.5, 2.0]),
+    "von_karman": Param("float", 0.41, lo=0.3, hi=0.5),  # of the bed's wall law
     # fluid |rho/rho0 - 1| beyond which the run stops (weak compressibility lost). Above
     # the water hammer of an impact, |rho/rho0 - 1| ~ v/c0 (tests/test_validation_water.py):
     # the study's jets reach max|u|/c0 = 0.16 at dp = 0.005, and a 0.1 limit stopped a
@@ -103,11 +104,30 @@ SCHEMA = {
         "cohesion": Param("float", None, lo=0.0, lo_closed=True, optional=True),
         "bingham_viscosity": Param("float", None, lo=0.0, optional=True),
         "mu0_factor": Param("float", 1000.0, lo=1.0, hi=1e6, lo_closed=True),
+        # with unyielded = rigid the Cross plateau only acts on released material until
+        # it is held again: a lower plateau lets a failed face run out (docs)
+        "released_mu0_factor": Param("float", 50.0, lo=1.0, hi=1e6, lo_closed=True),
         "suspension_fraction": Param("float", 0.3, lo=0.0, hi=1.0),
         "bed_fraction": Param("float", 0.5, lo=0.0, hi=1.0),
         # unyielded material: the Cross plateau mu0 (viscous, PHYSICS.md S8) or held
         # rigid until it yields (rigid: see solver/rheology.py)
         "unyielded": Param("choice", "viscous", choices=("viscous", "rigid")),
+        # tau_y = tan(phi) p' + c on the shear plane, or the plane-strain Drucker-Prager
+        # cone 3 alpha_phi p' + kappa_c of the first specification (docs/sediment_model.md)
+        "yield_criterion": Param("choice", "mohr_coulomb",
+                                 choices=("mohr_coulomb", "drucker_prager")),
+        # the skeleton (solver/skeleton.py, docs/sediment_model.md): half-width of the
+        # bed-surface smoothing; the height above the bed at which the wall law gives
+        # the bed shear stress; the bed roughness k_s in grain diameters; the critical
+        # Shields number (None: Soulsby & Whitehouse 1997 from the grain size)
+        "surface_smoothing": _pos(0.02, hi=0.5),
+        "shear_height": _pos(0.02, hi=0.5),
+        "roughness_factor": _pos(2.5, hi=100.0),
+        "critical_shields": Param("float", None, lo=0.0, hi=1.0, optional=True),
+        # hysteresis of the hold (rigid): a released particle is held again only below
+        # this speed (m/s) and with the flow's drive below hold_ratio of its strength
+        "rest_speed": _pos(0.005, hi=1.0),
+        "hold_ratio": _pos(0.25, hi=1.0),
     },
     "bed": {
         "grid": Param("interval", None, optional=True),

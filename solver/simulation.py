@@ -15,7 +15,15 @@ from .integrator import check_state, corrector, max_speed, predictor, time_step_
 from .model import build_model
 from .neighbours import NeighbourList, search_radius
 from .particles import Particles
-from .rheology import column_tops, effective_pressure, hold_unyielded, sediment_viscosity
+from .rheology import sediment_viscosity
+from .skeleton import (
+    bed_shear_stress,
+    effective_pressure,
+    repose_surface,
+    smoothed_surface,
+    volume_tops,
+)
+from .yielding import TALLY_SIZE, update_holds
 
 CRITERIA = ("force", "acoustic", "viscous")
 
@@ -32,12 +40,16 @@ class Simulation:
         tank = self.values["tank"]
         self.periodic = tank["periodic_x"]
         self.period = tank["length"] if self.periodic else 0.0
-        self.column_x0 = 0.0  # dp-wide columns of the effective-pressure estimate
+        self.column_x0 = 0.0  # dp-wide columns of the skeleton (solver/skeleton.py)
         self.n_columns = int(round(tank["length"] / self.model.dp)) + 1
-        self.column_top = np.full(self.n_columns, -1, np.int64)
-        self.column_slope = np.zeros(self.n_columns)
-        self.column_repose = np.zeros(self.n_columns)
         self.column_floor = self._column_floors()
+        self.columns = {name: np.zeros(self.n_columns) for name in
+                        ("top", "surface", "slope", "repose", "tau_b", "u_sum", "u_count")}
+        rp = self.model.rheology
+        self.smoothing_columns = (max(1, int(round(rp.surface_smoothing / self.model.dp)))
+                                  if rp is not None else 0)
+        # hold/release events and the momentum and energy removed by holds (yielding.py)
+        self.hold_tally = np.zeros(TALLY_SIZE)
         self.t = 0.0
         self.steps = 0
         self.force_evaluations = 0
@@ -93,23 +105,39 @@ class Simulation:
                        m.sps_cs_delta2, m.sps_ci_delta2, p.tau_xx, p.tau_xz, p.tau_zz, p.nu_t)
         rp = m.rheology
         if rp is not None:  # scenes without sediment evaluate no rheology
-            column_tops(p.x, p.z, p.phase, p.is_fluid, p.cv, SEDIMENT, self.column_x0, m.dp,
-                        rp.bed_fraction, self.column_top)
-            effective_pressure(p.x, p.z, p.press, p.phase, p.is_fluid, SEDIMENT,
-                               self.column_x0, m.dp, self.column_top, rp, p.p_eff)
+            self._skeleton()
+            if rp.rigid_unyielded:
+                col = self.columns
+                update_holds(p.x, p.z, p.vx, p.vz, p.mass, p.phase, p.is_fluid, p.cv,
+                             SEDIMENT, self.column_x0, m.dp, col["surface"], col["repose"],
+                             col["tau_b"], rp, p.frozen, self.hold_tally)
             sediment_viscosity(p.gxx, p.gxz, p.gzx, p.gzz, p.cv, p.p_eff, p.phase,
                                p.is_fluid, SEDIMENT, rp, p.mu, p.gamma_dot)
-            if rp.rigid_unyielded:
-                hold_unyielded(p.x, p.z, p.phase, p.is_fluid, p.cv, p.gamma_dot, p.p_eff,
-                               SEDIMENT, self.column_x0, m.dp, self.column_top, rp,
-                               self.column_floor, self.column_slope, self.column_repose,
-                               p.frozen)
         self.force_evaluations += 1
+
+    def _skeleton(self):
+        """Column surfaces, p', the repose surface and the bed shear stress."""
+        p, m, rp, col = self.p, self.model, self.model.rheology, self.columns
+        x0, dp, n = self.column_x0, m.dp, self.smoothing_columns
+        volume_tops(p.x, p.phase, p.is_fluid, p.cv, p.mass, p.rho, SEDIMENT, x0, dp,
+                    rp.bed_fraction, self.column_floor, col["top"])
+        smoothed_surface(col["top"], self.column_floor, dp, n, col["surface"], col["slope"])
+        effective_pressure(p.x, p.z, p.phase, p.is_fluid, p.cv, SEDIMENT, x0, dp,
+                           rp.bed_fraction, col["surface"], rp.rho_buoyant, rp.g_abs, p.p_eff)
+        if rp.rigid_unyielded:
+            repose_surface(col["top"], dp, rp.tan_phi, col["repose"])
+            bed_shear_stress(p.x, p.z, p.vx, p.vz, p.phase, p.is_fluid, WATER, x0, dp,
+                             col["surface"], col["slope"], n, rp.shear_height, rp.roughness,
+                             rp.von_karman, rp.rho_water, col["u_sum"], col["u_count"],
+                             col["tau_b"])
 
     def prime(self):
         """One evaluation at t = 0 so that c_v, p' and the rheology exist before the
         first output (not counted: a step still makes its own two evaluations)."""
         self.sort()
+        rp = self.model.rheology
+        if rp is not None and rp.rigid_unyielded:  # the bed starts at rest: held
+            self.p.frozen[:] = self.p.is_fluid & (self.p.phase == SEDIMENT)
         self.evaluate()
         self.force_evaluations -= 1
 

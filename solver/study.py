@@ -24,7 +24,10 @@ GEOMETRY_ATTRS = ("dam.x", "floor.level", "barrier.length", "tank.length", "colu
                   "bed.smoothing_length", "bed.scour_reach", "realization.amplitude")
 # the sediment model the database was computed with (its answer depends on it)
 MODEL_ATTRS = ("sediment.material", "sediment.unyielded", "sediment.mu0_factor",
-               "sediment.friction_angle_deg")
+               "sediment.released_mu0_factor", "sediment.yield_criterion",
+               "sediment.friction_angle_deg", "sediment.critical_shields",
+               "sediment.shear_height", "sediment.surface_smoothing",
+               "sediment.rest_speed", "sediment.hold_ratio")
 RUN_ATTRS = ("dp", "n_particles", "n_steps", "wall_time_s", "c0", "max_mach")
 # the figures of merit of one run (docs/uncertainty.md); ensemble statistics of each
 FIGURES_OF_MERIT = ("max_scour_depth", "max_scour_time", "max_scour_location",

@@ -9,17 +9,23 @@ from hypothesis import strategies as st
 
 from solver.rheology import (
     RheologyParams,
-    column_tops,
     cross_viscosity,
     drucker_prager,
-    hold_unyielded,
-    repose_surface,
     shear_rate,
+    soulsby_whitehouse_shields,
     vand_viscosity,
     yield_stress,
 )
 from solver.scene import Scene
 from solver.simulation import Simulation
+from solver.skeleton import (
+    bed_shear_stress,
+    effective_pressure,
+    repose_surface,
+    smoothed_surface,
+    volume_tops,
+)
+from solver.yielding import HOLDS, RELEASES, REMOVED_ABS, TALLY_SIZE, update_holds
 
 MU_B = 0.07
 MU0 = 1000 * MU_B
@@ -48,18 +54,43 @@ def test_cross_is_newtonian_without_yield_stress(gdot):
 def test_yield_stress_of_drucker_prager_cone():
     # phi = 30 deg: tan = 1/sqrt(3), 9 + 12 tan^2 = 13  ->  3 alpha = sqrt(3)/sqrt(13)
     alpha, kappa = drucker_prager(30.0, 0.0)
-    assert yield_stress(1000.0, alpha, kappa) == pytest.approx(1000.0 * math.sqrt(3 / 13))
+    assert yield_stress(1000.0, 3 * alpha, kappa) == pytest.approx(1000.0 * math.sqrt(3 / 13))
     alpha, kappa = drucker_prager(0.0, 25.0)
-    assert yield_stress(500.0, alpha, kappa) == pytest.approx(25.0)  # phi = 0: tau_y = c
+    assert yield_stress(500.0, 3 * alpha, kappa) == pytest.approx(25.0)  # phi = 0: c
 
 
 @pytest.mark.parametrize("phi", [20.0, 25.0, 31.0])
-def test_yield_stress_close_to_mohr_coulomb(phi):
-    """Plane-strain match: tau_y ~ p' sin(phi) + c cos(phi) (within 5 %)."""
+def test_drucker_prager_cone_close_to_mohr_coulomb_in_plane_strain(phi):
+    """Plane-strain match: 3 alpha p' + kappa ~ p' sin(phi) + c cos(phi) (within 5 %)."""
     alpha, kappa = drucker_prager(phi, 100.0)
     p = 2000.0
     mc = p * math.sin(math.radians(phi)) + 100.0 * math.cos(math.radians(phi))
-    assert yield_stress(p, alpha, kappa) == pytest.approx(mc, rel=0.05)
+    assert yield_stress(p, 3 * alpha, kappa) == pytest.approx(mc, rel=0.05)
+
+
+def test_mohr_coulomb_is_the_default_yield_criterion():
+    """tau_y = tan(phi) p' + c unless sediment.yield_criterion = drucker_prager."""
+    from solver.model import build_model
+    raw = {"tank": {"length": 0.3, "height": 0.15},
+           "fluid": {"bed": {"phase": "sediment", "x": [0.0, 0.3], "z": [0.0, 0.1]}},
+           "resolution": {"dp": 0.01}, "time": {"t_end": 0.1}}
+    rp = build_model(Scene(raw, "dry").values).rheology
+    assert rp.yield_slope == pytest.approx(math.tan(math.radians(31.0)))
+    raw["sediment"] = {"yield_criterion": "drucker_prager"}
+    rp = build_model(Scene(raw, "dry").values).rheology
+    assert rp.yield_slope == pytest.approx(3 * drucker_prager(31.0, 0.0)[0])
+
+
+def test_soulsby_whitehouse_critical_shields_number():
+    """theta_c of Soulsby & Whitehouse (1997) at two D* computed by hand, and its two
+    limits (0.30 / (1 + 1.2 D*) for fine grains, 0.055 for coarse ones)."""
+    g, nu = 9.81, 1e-6
+    d1 = 1.0 / (1.65 * g / nu**2) ** (1 / 3)  # quartz grain with D* = 1
+    assert soulsby_whitehouse_shields(d1, 2.65, nu, g) == pytest.approx(
+        0.30 / 2.2 + 0.055 * (1 - math.exp(-0.02)), rel=1e-9)
+    # the PVC of the study: d = 3.5 mm, s = 1.54 -> D* = 61.0, theta_c = 0.0428
+    assert soulsby_whitehouse_shields(0.0035, 1.54, nu, g) == pytest.approx(0.0428, abs=5e-4)
+    assert soulsby_whitehouse_shields(1.0, 2.65, nu, g) == pytest.approx(0.055, rel=1e-3)
 
 
 def test_vand_viscosity():
@@ -89,92 +120,209 @@ def test_sph_shear_rate_of_a_linear_velocity_field():
     assert np.all(np.abs(p.cv[interior] - 1.0) < 1e-12)  # all-sediment neighbourhood
 
 
-def _uniform_slope(tan_beta, dp=0.01, depth=0.1, length=0.6):
-    """A lattice of saturated sediment under a plane surface z = depth - tan_beta x (x > 0
-    keeps at least 2 dp of bed), at rest, with the geostatic effective pressure."""
-    rp = RheologyParams(alpha_phi=drucker_prager(31.0, 0.0)[0], kappa_c=0.0, mu_bingham=MU_B,
-                        mu0=MU0, mu_water=1e-3, suspension_fraction=0.3, bed_fraction=0.5,
-                        rho_water=1000.0, rho_sediment=1324.0, g_abs=9.81, saturated=True,
-                        rigid_unyielded=True)
-    xs, zs = np.meshgrid((np.arange(int(length / dp)) + 0.5) * dp,
-                         (np.arange(int(2 * depth / dp)) + 0.5) * dp)
-    surface = np.maximum(depth + 0.3 - tan_beta * xs, 2 * dp)
-    keep = zs < surface
-    x, z = xs[keep], zs[keep]
+
+# -- the skeleton (solver/skeleton.py) and the hold state machine (solver/yielding.py) --
+
+def _params(**changes):
+    """The study's PVC under water (tau_c of Soulsby & Whitehouse, phi = 31 deg)."""
+    tau_c = 0.0428 * 540.0 * 9.81 * 0.0035
+    base = dict(yield_slope=math.tan(math.radians(31.0)), yield_intercept=0.0,
+                mu_bingham=MU_B, mu0=50 * MU_B, mu_water=1e-3, suspension_fraction=0.3,
+                bed_fraction=0.5, rho_water=1000.0, rho_sediment=1324.0, g_abs=9.81,
+                saturated=True, rigid_unyielded=True, tan_phi=math.tan(math.radians(31.0)),
+                cohesion=0.0, rho_buoyant=324.0, critical_stress=tau_c, rest_speed=0.01,
+                hold_ratio=0.5, surface_smoothing=0.02, shear_height=0.02,
+                roughness=2.5 * 0.0035, von_karman=0.41)
+    base.update(changes)
+    return RheologyParams(**base)
+
+
+def _bed(surface_of_x, dp, length=0.6, extra=()):
+    """Sediment lattice under the surface z = surface_of_x(x) (a column holds the cells
+    whose centre lies below it), plus extra (x, z) particles; columns, floor at z = 0."""
+    ncol = int(round(length / dp))
+    xc = (np.arange(ncol) + 0.5) * dp
+    layers = np.floor(surface_of_x(xc) / dp + 1e-9).astype(int)
+    z = np.concatenate([(np.arange(k) + 0.5) * dp for k in layers])
+    x = np.concatenate([np.full(k, c) for c, k in zip(xc, layers, strict=True)])
+    if extra:
+        x = np.concatenate([x, [e[0] for e in extra]])
+        z = np.concatenate([z, [e[1] for e in extra]])
     n = len(x)
-    phase = np.ones(n, np.int32)
-    fluid = np.ones(n, np.bool_)
-    cv = np.ones(n)
-    top = np.full(int(length / dp) + 1, -1, np.int64)
-    column_tops(x, z, phase, fluid, cv, 1, 0.0, dp, 0.5, top)
-    z_s = z[top[np.minimum((x / dp).astype(int), len(top) - 1)]] + 0.5 * dp
-    p_eff = (1324.0 - 1000.0) * 9.81 * (z_s - z)
-    frozen = np.zeros(n, np.bool_)
-    hold_unyielded(x, z, phase, fluid, cv, np.zeros(n), p_eff, 1, 0.0, dp, top, rp,
-                   np.zeros(len(top)), np.zeros(len(top)), np.zeros(len(top)), frozen)
-    face = (z_s > 3 * dp) & (x > 3 * dp) & (x < length - 3 * dp)  # away from the ends
-    return frozen, face, rp
+    bed = {"x": x, "z": z, "phase": np.ones(n, np.int32), "fluid": np.ones(n, np.bool_),
+           "cv": np.ones(n), "mass": np.full(n, 1324.0 * dp * dp), "rho": np.full(n, 1324.0),
+           "floor": np.zeros(ncol), "layers": layers, "xc": xc}
+    return bed
 
 
-@pytest.mark.parametrize("tan_beta, fails", [(0.30, False), (0.40, False), (0.56, True),
-                                             (1.0, True)])
-def test_rigid_bed_fails_at_the_infinite_slope_angle(tan_beta, fails):
-    """sediment.unyielded = rigid: material at rest is held unless its surface is steeper
-    than the infinite-slope limit tan(beta) = 3 alpha_phi (0.494 for phi = 31 deg); the
-    least-squares surface slope over 7 lattice columns resolves it to about +-0.06."""
-    frozen, face, rp = _uniform_slope(tan_beta)
-    assert 3 * rp.alpha_phi == pytest.approx(0.494, abs=1e-3)
-    released = ~frozen[face]
-    if fails:
-        assert released.any()
-    else:
-        assert not released.any()
+def _surface(bed, dp, n_smooth):
+    top = np.zeros(len(bed["floor"]))
+    volume_tops(bed["x"], bed["phase"], bed["fluid"], bed["cv"], bed["mass"], bed["rho"], 1,
+                0.0, dp, 0.5, bed["floor"], top)
+    surface, slope = np.zeros_like(top), np.zeros_like(top)
+    smoothed_surface(top, bed["floor"], dp, n_smooth, surface, slope)
+    return top, surface, slope
 
 
-def test_rigid_bed_releases_what_the_cross_model_says_flows():
-    """A held particle lets go once K gdot >= 1 (K = mu0 / tau_y), and not before."""
-    frozen, face, rp = _uniform_slope(0.0)
-    assert frozen.all()
-    x = np.array([0.005])
-    z = np.array([0.005])
-    one = np.ones(1)
-    top = np.zeros(1, np.int64)
-    tau_y = 3 * rp.alpha_phi * 100.0
-    for gdot, held in ((0.9 * tau_y / MU0, True), (1.1 * tau_y / MU0, False)):
-        out = np.zeros(1, np.bool_)
-        hold_unyielded(x, z, np.ones(1, np.int32), np.ones(1, np.bool_), one,
-                       np.array([gdot]), np.array([100.0]), 1, 0.0, 0.01, top, rp,
-                       np.zeros(1), np.zeros(1), np.zeros(1), out)
-        assert out[0] == held
+def test_column_surface_is_the_packed_volume_and_ignores_a_clump_s_height():
+    """A flat 0.1 m lattice bed reads 0.1 m in every column (each particle is dp^2 of
+    bed); a two-particle clump 5 dp above the bed raises its column by its own volume,
+    2 dp, not to its height; a column emptied to the floor reads the floor."""
+    dp = 0.01
+    bed = _bed(lambda x: np.where(np.abs(x - 0.305) < 0.005, 0.0, 0.1), dp,
+               extra=[(0.205, 0.155), (0.205, 0.165)])
+    top, surface, _ = _surface(bed, dp, 2)
+    k = int(0.205 / dp)
+    hole = int(0.305 / dp)
+    others = np.ones(len(top), bool)
+    others[[k, hole]] = False
+    assert np.allclose(top[others], 0.1, atol=1e-12)
+    assert top[k] == pytest.approx(0.1 + 2 * dp, abs=1e-12)
+    assert top[hole] == 0.0 and np.isnan(surface[hole])
+
+
+@pytest.mark.parametrize("dp", [0.01, 0.005])
+def test_smoothed_surface_keeps_a_plane_and_gives_its_slope(dp):
+    """The triangular-weighted mean and least-squares slope of a plane's lattice
+    staircase, away from the ends (a symmetric window); the column volumes are exact."""
+    tan_b = 0.3
+    bed = _bed(lambda x: 0.2 - tan_b * x, dp)
+    top, surface, slope = _surface(bed, dp, int(round(0.02 / dp)))
+    assert np.abs(np.mean(slope[5:-5]) + tan_b) < 0.02  # the staircase's errors average out
+    inner = slice(5, len(top) - 5)
+    expected = bed["layers"] * dp
+    assert np.allclose(top, expected, atol=1e-12)
+    # a column holds the whole cells below the plane, so its top lies between the plane
+    # and dp below it, dp / 2 below on average: the smoothed surface is within dp / 2
+    # of that mean; the slope fitted over +-n columns to tops that are off by up to
+    # dp / 2 is off by at most (dp / 2) / (n dp)
+    plane = 0.2 - tan_b * bed["xc"] - 0.5 * dp
+    n = int(round(0.02 / dp))
+    assert np.all(np.abs(surface[inner] - plane[inner]) < 0.5 * dp)
+    assert np.allclose(slope[inner], -tan_b, atol=0.5 / n)
+
+
+def test_effective_pressure_is_the_buoyant_overburden():
+    """p' = (rho_sat - rho_w) g (z_s - z) below the surface, for a flat bed at two
+    depths; zero above the surface and for grains in suspension (c_v < bed fraction)."""
+    dp = 0.01
+    bed = _bed(lambda x: np.full_like(x, 0.1), dp, extra=[(0.305, 0.125)])
+    bed["cv"][-1] = 0.2  # a grain carried in the water above the bed
+    _, surface, _ = _surface(bed, dp, 2)
+    p_eff = np.zeros(len(bed["x"]))
+    effective_pressure(bed["x"], bed["z"], bed["phase"], bed["fluid"], bed["cv"], 1, 0.0,
+                       dp, 0.5, surface, 324.0, 9.81, p_eff)
+    body = slice(0, len(p_eff) - 1)
+    assert np.allclose(p_eff[body], 324.0 * 9.81 * (0.1 - bed["z"][body]), rtol=1e-12)
+    assert p_eff[-1] == 0.0
 
 
 def test_repose_surface_of_a_wedge_is_the_cut_at_the_repose_angle():
-    """A 46 deg wedge (crest at 0.08 m, toe at x = 0.127 m) on a floor at z = 0: the repose
-    surface is the wedge cut by the line rising at tan_r from the toe's floor, i.e.
-    min(surface, tan_r (x_toe - x)); and on the bare floor beyond the toe it is the floor.
-    A flat bed is its own repose surface, and a gap without fluid (floor = +inf) breaks
-    the chain instead of pulling the surface down."""
-    dp, tan_r = 0.005, 0.494
-    xc = (np.arange(60) + 0.5) * dp
-    surface = np.clip(0.08 - (xc - 0.05) * math.tan(math.radians(46.0)), 0.0, 0.08)
-    n_layers = np.floor(surface / dp + 1e-9).astype(int)  # lattice columns of the wedge
-    z = np.concatenate([(np.arange(k) + 0.5) * dp for k in n_layers])
-    x = np.concatenate([np.full(k, c) for c, k in zip(xc, n_layers, strict=True)])
-    top = np.full(60, -1, np.int64)
-    column_tops(x, z, np.ones(len(z), np.int32), np.ones(len(z), np.bool_), np.ones(len(z)),
-                1, 0.0, dp, 0.5, top)
-    floor = np.zeros(60)
-    repose = np.zeros(60)
-    repose_surface(z, top, floor, dp, tan_r, repose)
-    z_s = np.where(top >= 0, n_layers * dp, 0.0)
-    toe = xc[n_layers > 0].max() + 0.5 * dp  # right edge of the last bed column
-    expected = np.minimum(z_s, np.maximum(tan_r * (toe - xc - 0.5 * dp), 0.0))
-    assert np.all(repose <= z_s + 1e-12)
+    """A 46 deg wedge (crest at 0.08 m) on a floor at z = 0: the repose surface is the
+    wedge cut by the line rising at tan_r from the toe's floor, i.e. min(surface,
+    tan_r (x_toe - x)); on the bare floor beyond the toe it is the floor; and a wall
+    column (no solid level, +inf) breaks the chain instead of pulling it down."""
+    dp, tan_r = 0.005, 0.6
+    bed = _bed(lambda x: np.clip(0.08 - (x - 0.05) * math.tan(math.radians(46.0)), 0, 0.08),
+               dp, length=0.3)
+    top, _, _ = _surface(bed, dp, 4)
+    repose = np.zeros_like(top)
+    repose_surface(top, dp, tan_r, repose)
+    xc = bed["xc"]
+    toe = xc[bed["layers"] > 0].max() + 0.5 * dp
+    expected = np.minimum(top, np.maximum(tan_r * (toe - xc - 0.5 * dp), 0.0))
+    assert np.all(repose <= top + 1e-12)
     assert np.all(np.diff(repose) >= -tan_r * dp - 1e-12)  # nowhere steeper than tan_r
     assert np.allclose(repose, expected, atol=tan_r * dp)
-    z_flat = np.array([0.0125])
-    repose_surface(z_flat, np.zeros(60, np.int64), floor, dp, tan_r, repose)
-    assert np.allclose(repose, 0.015)
-    top_gap = np.where(np.arange(60) < 30, 0, -1).astype(np.int64)
-    repose_surface(z_flat, top_gap, np.full(60, np.inf), dp, tan_r, repose)
-    assert np.allclose(repose[:30], 0.015) and np.all(repose[30:] > 0.015)
+    walled = np.array([0.02, np.inf, 0.05, 0.05])
+    cut = np.zeros(4)
+    repose_surface(walled, dp, tan_r, cut)
+    assert cut[2] == 0.05 and cut[0] == 0.02
+
+
+def _log_law_water(u_star, dp, surface=0.1, k_s=2.5 * 0.0035, length=0.3):
+    """Water particles on a lattice over a flat bed at `surface`, moving with the rough
+    log law u = u*/kappa ln(30 eta / k_s) (eta: height above the bed)."""
+    xs, zs = np.meshgrid((np.arange(int(length / dp)) + 0.5) * dp,
+                         surface + (np.arange(int(0.1 / dp)) + 0.5) * dp)
+    x, z = xs.ravel(), zs.ravel()
+    eta = z - surface
+    u = u_star / 0.41 * np.log(30 * np.maximum(eta, k_s) / k_s)
+    return x, z, u
+
+
+@pytest.mark.parametrize("dp", [0.01, 0.005, 0.0025])
+def test_bed_shear_stress_of_a_log_law_flow_is_rho_u_star_squared(dp):
+    """The wall law inverted at a fixed physical height gives tau_b = rho_w u*^2 of a
+    log-law flow at every dp (the particles sampled change with dp, the stress does not);
+    only particles between z_ref / 2 and 2 z_ref count: a flow there at rest reads 0."""
+    u_star = 0.05
+    x, z, u = _log_law_water(u_star, dp)
+    n = len(x)
+    ncol = int(round(0.3 / dp))
+    surface = np.full(ncol, 0.1)
+    cols = [np.zeros(ncol) for _ in range(3)]
+    nsm = int(round(0.02 / dp))
+    bed_shear_stress(x, z, u, np.zeros(n), np.zeros(n, np.int32), np.ones(n, np.bool_), 0,
+                     0.0, dp, surface, np.zeros(ncol), nsm, 0.02, 2.5 * 0.0035, 0.41, 1000.0,
+                     *cols)
+    assert np.allclose(cols[2], 1000.0 * u_star**2, rtol=1e-9)
+    u_still = np.where(np.abs(z - 0.1 - 0.02) < 0.03, 0.0, u)  # the band at rest
+    bed_shear_stress(x, z, u_still, np.zeros(n), np.zeros(n, np.int32), np.ones(n, np.bool_),
+                     0, 0.0, dp, surface, np.zeros(ncol), nsm, 0.02, 2.5 * 0.0035, 0.41,
+                     1000.0, *cols)
+    assert np.all(cols[2] == 0.0)
+
+
+def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01):
+    """update_holds on one bed particle whose top lies depth_top below the surface."""
+    rp = _params()
+    surface = np.array([0.1])
+    z = np.array([0.1 - depth_top - 0.5 * dp])
+    repose = np.array([z[0] - 0.5 * dp - (dp if excess else -dp)])
+    frozen = np.array([held])
+    vx = np.array([speed])
+    tally = np.zeros(TALLY_SIZE)
+    update_holds(np.array([0.005]), z, vx, np.zeros(1), np.array([0.13]),
+                 np.ones(1, np.int32), np.ones(1, np.bool_), np.ones(1), 1, 0.0, dp, surface,
+                 repose, np.array([tau_b]), rp, frozen, tally)
+    return frozen[0], vx[0], tally, rp
+
+
+def test_a_surface_grain_lets_go_at_the_critical_shields_stress():
+    """Held surface grain: stays below tau_c, released just above it (+-10 %)."""
+    tau_c = _params().critical_stress
+    assert _one_grain(0.9 * tau_c)[0]
+    held, _, tally, _ = _one_grain(1.1 * tau_c)
+    assert not held and tally[RELEASES] == 1
+
+
+def test_a_buried_grain_needs_the_overburden_s_friction_too():
+    """One dp below the surface the strength adds tan(phi) rho' g d: 1.1 tau_c no longer
+    moves it, 1.1 (tau_c + tan(phi) rho' g d) does."""
+    rp = _params()
+    d = 0.01
+    strength = rp.critical_stress + rp.tan_phi * rp.rho_buoyant * rp.g_abs * d
+    assert _one_grain(1.1 * rp.critical_stress, depth_top=d)[0]
+    assert not _one_grain(1.1 * strength, depth_top=d)[0]
+
+
+def test_a_grain_above_the_repose_surface_lets_go_without_flow():
+    assert not _one_grain(0.0, excess=True)[0]
+    assert _one_grain(0.0, excess=False)[0]
+
+
+@pytest.mark.parametrize("tau_factor, speed, held_after", [
+    (0.7, 0.0, False),  # between hold_ratio and 1: a released grain stays released
+    (0.4, 0.02, False),  # below hold_ratio but faster than rest_speed: still moving
+    (0.4, 0.005, True),  # slow and below hold_ratio: held again
+])
+def test_hold_has_hysteresis(tau_factor, speed, held_after):
+    rp = _params()
+    held, vx, tally, _ = _one_grain(tau_factor * rp.critical_stress, speed=speed, held=False)
+    assert held == held_after
+    if held_after:  # the hold takes the grain's momentum, and the tally says so
+        assert vx == 0.0 and tally[HOLDS] == 1
+        assert tally[REMOVED_ABS] == pytest.approx(0.13 * speed)
+    else:
+        assert vx == speed and tally[HOLDS] == 0

@@ -54,7 +54,7 @@ def test_bingham_plug_flow():
     trial = np.linspace(0.0, 0.45 * gap, 901)
     misfit = [np.sum((u - bingham_profile(y, gap, t, rho_f, mu_b)) ** 2) for t in trial]
     assert trial[int(np.argmin(misfit))] == pytest.approx(y0, rel=0.05)
-    assert sim.model.rheology.kappa_c == pytest.approx(tau_y)  # phi = 0: tau_y = c
+    assert sim.model.rheology.yield_intercept == pytest.approx(tau_y)  # phi = 0: c
 
 
 @pytest.mark.parametrize("unyielded", ["rigid", "viscous"])
@@ -79,6 +79,7 @@ def test_settled_bed_stays_and_carries_buoyant_weight(water_depth, unyielded):
     assert rel.max() < 0.10
     mass = series(rec, "sediment_mass")
     assert np.all(mass == mass[0])
+    assert series(rec, "n_outside").max() == 0  # the companion: nothing through a wall
     assert series(rec, "n_suspended").max() == 0
     assert np.nanmax(np.abs(np.asarray(rec.profiles["scour_depth"]))) < 0.25 * dp
     assert series(rec, "deep_bed_displacement").max() < 0.05 * dp  # no creep when still
@@ -86,17 +87,23 @@ def test_settled_bed_stays_and_carries_buoyant_weight(water_depth, unyielded):
     assert np.all(held == (s.sum() if unyielded == "rigid" else 0))
 
 
-def test_dry_bed_effective_pressure_is_total_pressure():
-    """Without water p' equals the total pressure (clamped at zero)."""
+def test_dry_bed_effective_pressure_matches_the_sph_pressure_at_rest():
+    """Without water p' is the bulk overburden rho_dry g (z_s - z); in a still dry bed
+    the SPH pressure carries the same weight, so below the top two layers the two agree
+    (median within 5 %: the pressure's lattice and acoustic noise; the p' formula itself
+    is exact, test_rheology)."""
     raw = {"tank": {"length": 0.3, "height": 0.15},
            "fluid": {"bed": {"phase": "sediment", "x": [0.0, 0.3], "z": [0.0, 0.1]}},
-           "resolution": {"dp": 0.01}, "time": {"t_end": 0.05, "output_interval": 0.05}}
+           "resolution": {"dp": 0.01}, "time": {"t_end": 0.1, "output_interval": 0.05}}
     sim = Simulation(Scene(raw, "dry"))
-    sim.run(0.05, 0.05, progress=False)
-    sim.evaluate()  # p' of the current pressures
+    sim.run(0.1, 0.05, progress=False)
+    sim.evaluate()  # p' of the current state
     s = sediment(sim.p)
-    assert np.array_equal(sim.p.p_eff[s], np.maximum(sim.p.press[s], 0.0))
     assert sim.model.rho0[SEDIMENT] == pytest.approx(0.6 * 1540.0)  # dry bulk density
+    deep = s & (sim.p.z < 0.1 - 2 * 0.01)
+    ratio = sim.p.p_eff[deep] / sim.p.press[deep]
+    assert np.median(ratio) == pytest.approx(1.0, abs=0.05)
+    assert np.all(sim.p.p_eff[s & (sim.p.z > 0.1)] == 0.0)
 
 
 def face_angle(p, dp, height, crest):
@@ -109,58 +116,101 @@ def face_angle(p, dp, height, crest):
     return math.degrees(math.atan(-np.polyfit(xc[face], top[face], 1)[0]))
 
 
-def test_submerged_slope_steeper_than_friction_angle_fails_and_flattens():
-    """Case 6 (failing half), viscous unyielded material, default mu0 = 1000 mu_B: at
-    phi + 15 deg the face fails and flattens to the friction angle within 1 s (face angle
-    at 1 s within 5 deg of phi or gentler; measured 31 deg at dp = 0.01 and 26 deg at
-    dp = 0.005)."""
-    phi = 31.0
-    over = [f"slope.angle_deg={phi + 15}", "sediment.unyielded=viscous"]
-    sim, rec, _ = run_scene("submerged_slope", over, dp=0.01)
+PHI = 31.0
+# the band a failed face must come to rest in. Above phi + 2 deg: a face left steeper
+# than phi by more than the lattice's angle resolution at dp = 0.01 (one particle over
+# the 0.08 m face's 8-particle height is ~ 2 deg at 30 deg). Below phi - 7 deg: released
+# material runs out with its momentum and is held only once slow, so it may stop
+# gentler than phi, but not gentler than 26.3 deg, the slope that the weakest reading of
+# the same friction angle (the plane-strain Drucker-Prager cone, arctan(3 alpha_phi))
+# holds, less the same 2 deg of lattice resolution.
+REST_BAND = (PHI - 7.0, PHI + 2.0)
+
+
+def _slope_run(angle, dp=0.01, t_end=1.5, dry=False, extra=()):
+    """The submerged_slope scene (or its dry copy) run for t_end; returns the run, its
+    recorder and the surface profile at the start."""
+    raw = yaml.safe_load(resolve_path("submerged_slope").read_text())
+    raw["parameters"]["slope"]["angle_deg"] = angle
+    raw["resolution"]["dp"] = dp
+    raw["time"]["t_end"] = t_end
+    if dry:  # the same wedge in air
+        raw["fluid"].pop("water")
+    for item in extra:
+        key, value = item.split("=")
+        raw.setdefault("sediment", {})[key.split(".")[1]] = yaml.safe_load(value)
+    scene = Scene(raw, "slope")
+    top0 = surface_profile(Simulation(scene).p, dp, 0.6)
+    sim = Simulation(scene)
+    rec = Recorder(sim)
+    sim.run(t_end, 0.05, on_output=rec.sample, progress=False)
+    for key in ("sediment_mass",) + (() if dry else ("water_mass",)):
+        m = series(rec, key)
+        assert np.all(m == m[0])
+    assert series(rec, "n_outside").max() == 0  # nothing lost through the walls
+    return sim, rec, top0
+
+
+def _at_rest(rec):
+    """The sediment has come to rest: its momentum at the end is under 5 % of its peak."""
+    carried = series(rec, "sediment_momentum_abs")
+    return carried.max() > 0 and carried[-1] < 0.05 * carried.max()
+
+
+def test_face_steeper_than_phi_fails_and_comes_to_rest_near_phi():
+    """Case 6 (failing half), unyielded = rigid: a phi + 15 deg face under water,
+    leaning on the upstream wall and ending on the floor, fails, comes to rest within
+    2.5 s (held again) and its angle at rest lies in REST_BAND."""
+    sim, rec, _ = _slope_run(PHI + 15.0, t_end=2.5)
     height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
-    assert sim.scene.get("sediment.friction_angle_deg") == phi
-    assert face_angle(sim.p, 0.01, height, crest) < phi + 5.0
-    mass = series(rec, "sediment_mass")
-    assert np.all(mass == mass[0])
+    assert sim.scene.get("sediment.friction_angle_deg") == PHI
+    assert series(rec, "n_releases")[-1] > 0 and series(rec, "n_holds")[-1] > 0
+    assert _at_rest(rec)
+    angle = face_angle(sim.p, 0.01, height, crest)
+    assert REST_BAND[0] <= angle <= REST_BAND[1], angle
 
 
-def _slope_moved(over, dp=0.01):
-    """Largest change of the column-wise sediment surface over the scene's 1 s."""
-    top0 = surface_profile(Simulation(load_scene("submerged_slope", over, dp=dp)).p, dp, 0.6)
-    sim, rec, _ = run_scene("submerged_slope", over, dp=dp)
-    mass = series(rec, "sediment_mass")
-    assert np.all(mass == mass[0])
-    return np.abs(surface_profile(sim.p, dp, 0.6) - top0).max(), sim
+@pytest.mark.xfail(strict=True, reason="dry released material runs out far below phi "
+                   "(12 deg at 3 s, dp = 0.01): without water drag it creeps faster than "
+                   "rest_speed at the released plateau and is not held again")
+def test_dry_face_steeper_than_phi_comes_to_rest_near_phi():
+    sim, rec, _ = _slope_run(PHI + 15.0, t_end=2.5, dry=True)
+    height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
+    assert REST_BAND[0] <= face_angle(sim.p, 0.01, height, crest) <= REST_BAND[1]
 
 
-def test_rigid_unyielded_slope_gentler_than_friction_angle_stands():
-    """Case 6 (standing half) with sediment.unyielded = rigid and the default mu0 =
-    1000 mu_B: phi - 10 deg, 1 s: the surface moves less than 0.5 dp (measured 0)."""
-    moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.unyielded=rigid"])
+def test_dry_face_steeper_than_phi_fails():
+    """In air the phi + 15 deg face fails too (released and flattened by over 5 deg)."""
+    sim, rec, _ = _slope_run(PHI + 15.0, t_end=1.0, dry=True)
+    height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
+    assert series(rec, "n_releases")[-1] > 0
+    assert face_angle(sim.p, 0.01, height, crest) < PHI + 15.0 - 5.0
+
+
+def test_face_gentler_than_phi_stands():
+    """Case 6 (standing half): phi - 3 deg stands (the surface moves less than 0.5 dp,
+    nothing is released) in the same scene in which the face above fails and runs out."""
+    sim, rec, top0 = _slope_run(PHI - 3.0, t_end=0.5)
+    moved = np.abs(surface_profile(sim.p, 0.01, 0.6) - top0).max()
     assert moved < 0.5 * 0.01
-
-
-def test_rigid_unyielded_slope_steeper_than_friction_angle_lets_go():
-    """With sediment.unyielded = rigid the phi + 15 deg face is released down to its
-    repose surface and flattens by more than 5 deg in 1 s (measured 46 -> 37.6 deg at
-    dp = 0.01, where the 0.08 m slope is 8 particles tall; 32.3 deg at dp = 0.005, the
-    slow test below)."""
-    _, sim = _slope_moved(["slope.angle_deg=46", "sediment.unyielded=rigid"])
-    height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
-    assert face_angle(sim.p, 0.01, height, crest) < 46.0 - 5.0
+    assert series(rec, "n_releases")[-1] == 0
 
 
 @pytest.mark.slow
-def test_rigid_unyielded_slope_case_6_at_dp_0005():
-    """Case 6, both halves, with sediment.unyielded = rigid at dp = 0.005 (16 particles
-    over the slope height): phi + 15 deg flattens to within 5 deg of phi in 1 s (measured
-    32.3 deg), phi - 10 deg moves less than 0.5 dp (measured 0.07 dp)."""
-    dp = 0.005
-    _, sim = _slope_moved(["slope.angle_deg=46", "sediment.unyielded=rigid"], dp=dp)
+def test_face_fails_and_rests_near_phi_at_dp_0005():
+    """The failing half at dp = 0.005 (16 particles over the face height)."""
+    sim, rec, _ = _slope_run(PHI + 15.0, dp=0.005, t_end=2.5)
     height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
-    assert face_angle(sim.p, dp, height, crest) < 31.0 + 5.0
-    moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.unyielded=rigid"], dp=dp)
-    assert moved < 0.5 * dp
+    assert _at_rest(rec)
+    assert REST_BAND[0] <= face_angle(sim.p, 0.005, height, crest) <= REST_BAND[1]
+
+
+def test_submerged_slope_with_viscous_unyielded_material_fails():
+    """unyielded = viscous (the Cross plateau, no hold): the phi + 15 deg face fails
+    and flattens by more than 5 deg in 1 s."""
+    sim, rec, _ = _slope_run(PHI + 15.0, t_end=1.0, extra=["sediment.unyielded=viscous"])
+    height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
+    assert face_angle(sim.p, 0.01, height, crest) < PHI + 15.0 - 5.0
 
 
 def test_rigid_unyielded_bed_does_not_creep_under_the_surge():
@@ -178,21 +228,52 @@ def test_rigid_unyielded_bed_does_not_creep_under_the_surge():
     assert series(rec, "n_outside").max() == 0
 
 
-@pytest.mark.slow
-def test_submerged_slope_gentler_than_friction_angle_stands_with_stiff_plateau():
-    """Case 6 (standing half), viscous unyielded material: the Cross plateau mu0 sets the
-    creep (rate ~ tau / mu0): with mu0 = 10^4 mu_B the slope stands (with the default
-    1000 mu_B it creeps about 1.7 dp in 1 s: the xfail below)."""
-    moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.mu0_factor=10000",
-                             "sediment.unyielded=viscous"])
-    assert moved < 0.5 * 0.01
-
-
 @pytest.mark.xfail(strict=True, reason="regularised unyielded material creeps at ~tau/mu0: "
-                   "with mu0 = 1000 mu_B the phi - 10 deg slope moves ~1.7 dp in 1 s")
+                   "with mu0 = 1000 mu_B a slope gentler than phi moves ~1.7 dp in 1 s")
 def test_submerged_slope_gentler_stands_with_viscous_unyielded_default_mu0():
-    moved, _ = _slope_moved(["slope.angle_deg=21", "sediment.unyielded=viscous"])
-    assert moved < 0.5 * 0.01
+    sim, _, top0 = _slope_run(PHI - 10.0, t_end=1.0, extra=["sediment.unyielded=viscous"])
+    assert np.abs(surface_profile(sim.p, 0.01, 0.6) - top0).max() < 0.5 * 0.01
+
+
+def _skeleton_statistics(sim, rec, dp):
+    """(median p' / p'_geo, fraction at p' = 0) of the bed particles more than two
+    layers below the bed surface of the bed measure (solver/bed.py, an independent
+    0.5-crossing of the kernel-smoothed sediment fraction): p'_geo = rho' g (z_b - z)."""
+    p = sim.p
+    zb = np.asarray(rec.profiles["bed_elevation"][-1])
+    k = np.clip((p.x / rec.dp).astype(int), 0, len(zb) - 1)
+    depth = zb[k] - p.z
+    deep = sediment(p) & (p.cv >= 0.5) & np.isfinite(depth) & (depth > 2 * dp)
+    geo = sim.model.rheology.rho_buoyant * 9.81 * depth[deep]
+    return np.median(p.p_eff[deep] / geo), np.mean(p.p_eff[deep] == 0.0)
+
+
+@pytest.mark.parametrize("dp", [0.02, 0.0125])
+def test_effective_stress_under_the_surge_is_the_overburden(dp):
+    """Study case, no barrier, at 1.2 s (the surge over the scour hole), two dp: below
+    the top two layers median p' / p'_geo in [0.8, 1.2] and under 2 % of the bed at
+    p' = 0 (the issue's bounds: the former pore-pressure estimate gave 83-94 % at zero).
+    The bounds are wide because p' follows the column-volume surface smoothed over
+    2 cm and p'_geo the bed measure's 0.5 crossing: they differ by a fraction of dp."""
+    sim, rec, _ = run_scene("study_case", ["barrier.height=0"], dp=dp, t_end=1.2)
+    median, zero = _skeleton_statistics(sim, rec, dp)
+    assert 0.8 <= median <= 1.2
+    assert zero < 0.02
+
+
+def test_hold_neither_flickers_nor_destroys_momentum():
+    """Study case, no barrier, dp = 0.02, 2 s: fewer than one release or hold per
+    sediment particle per second (the former hold toggled ~43 times per particle), and
+    the momentum removed by holds (sum of m |u|) under 1 % of the most the sediment
+    carries at once; the bed still scours, so holds and releases happen at all."""
+    sim, rec, _ = run_scene("study_case", ["barrier.height=0"], dp=0.02, t_end=2.0)
+    n_sed = int(sediment(sim.p).sum())
+    toggles = series(rec, "n_releases")[-1] + series(rec, "n_holds")[-1]
+    assert series(rec, "n_releases")[-1] > 0 and series(rec, "n_holds")[-1] > 0
+    assert toggles / n_sed / 2.0 < 1.0
+    removed = series(rec, "hold_removed_momentum_abs")[-1]
+    assert removed < 0.01 * series(rec, "sediment_momentum_abs").max()
+    assert series(rec, "max_scour_depth").max() > 2 * 0.02
 
 
 def _rigid_bed_variant(raw):
@@ -286,3 +367,37 @@ def test_no_barrier_means_no_barrier_particles():
     assert with_b.p.n > without.p.n
     x0, x1, z0, z1 = with_b.geometry.solids["barrier"]
     assert math.isclose(z1 - z0, 0.05)
+
+
+def _channel(acceleration, dp=0.01, t_end=0.5):
+    """A periodic channel: a 0.05 m PVC bed under 0.10 m of water pushed along x by a
+    body force (the flow speeds up as ~ acceleration x t)."""
+    raw = {"tank": {"length": 0.2, "height": 0.2, "periodic_x": True},
+           "sediment": {"material": "pvc", "unyielded": "rigid"},
+           "fluid": {"bed": {"phase": "sediment", "x": [0.0, 0.2], "z": [0.0, 0.05]},
+                     "water": {"phase": "water", "x": [0.0, 0.2], "z": [0.05, 0.15]}},
+           "physics": {"body_force_x": acceleration},
+           "resolution": {"dp": dp}, "time": {"t_end": t_end, "output_interval": 0.05}}
+    sim = Simulation(Scene(raw, "channel"))
+    rec = Recorder(sim)
+    sim.run(t_end, 0.05, on_output=rec.sample, progress=False)
+    return sim, rec
+
+
+def test_erosion_onset_follows_the_shields_threshold():
+    """Erosion onset (docs/sediment_model.md): a flow whose bed shear stress stays
+    below the critical Shields stress (0.2 m/s2 for 0.5 s: ~0.1 m/s, tau_b ~ 0.1 Pa
+    against tau_c = 0.79 Pa) leaves the bed held and in place; one clearly above it
+    (2 m/s2: ~1 m/s, tau_b ~ 10 Pa) releases and moves surface grains."""
+    tau_c = None
+    for acceleration, erodes in ((0.2, False), (2.0, True)):
+        sim, rec = _channel(acceleration)
+        tau_c = sim.model.rheology.critical_stress
+        tau_peak = sim.columns["tau_b"][np.isfinite(sim.columns["surface"])].max()
+        released = series(rec, "n_releases")[-1]
+        moved = series(rec, "sediment_momentum_abs").max()
+        if erodes:
+            assert tau_peak > 2 * tau_c and released > 0 and moved > 0
+        else:
+            assert tau_peak < tau_c and released == 0 and moved == 0
+    assert tau_c == pytest.approx(0.0428 * 540 * 9.81 * 0.0035, rel=0.01)

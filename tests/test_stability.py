@@ -79,23 +79,18 @@ def test_tallest_barrier_at_fine_resolution():
     assert_sound(sim, rec, bulk_only=True)
 
 
-def _completes_or_stops_cleanly(overrides, dp, t_end):
-    try:
-        sim, rec, _ = run_scene("study_case", overrides, dp=dp, t_end=t_end)
-    except StabilityError as exc:
-        assert "t = " in str(exc) and "step" in str(exc)  # the documented clear error
-        return None
-    assert_sound(sim, rec, water_density_error=sim.model.density_error_limit)
-    return sim
-
-
 @pytest.mark.parametrize("overrides, dp", [
     (["physics.cfl=0.4", "barrier.height=0.1"], 0.02),  # the largest CFL accepted
     (["physics.coefsound=10", "barrier.height=0.1"], 0.02),  # the softest sound speed
     (["barrier.height=0.025"], 0.0125),  # the barrier only two particles tall
 ])
 def test_knobs_at_their_limits(overrides, dp):
-    _completes_or_stops_cleanly(overrides, dp, t_end=0.8)
+    """A knob at the end of its accepted range must run: a StabilityError here means the
+    accepted range is too wide, and fails the test. The run must also be sound, with
+    the water's density error within the run's own guard."""
+    sim, rec, _ = run_scene("study_case", overrides, dp=dp, t_end=0.8)
+    assert sim.t == pytest.approx(0.8)
+    assert_sound(sim, rec, water_density_error=sim.model.density_error_limit)
 
 
 @pytest.mark.parametrize("override, parameter", [

@@ -173,10 +173,21 @@ def test_convergence_target_on_a_tiny_ladder(finished):
     np.testing.assert_allclose(k2, 2 * k1)  # k runs cost k times one
     gci = pd.read_csv(res / "convergence_gci.csv")
     assert list(gci.case) == ["L500_H0"] and gci.finest_dp[0] == 0.0125
-    # at 0.3 s the surge has not yet scoured the bed (S = 0 on every level: 'converged');
-    # the order and GCI arithmetic is tested on manufactured sequences in test_convergence
-    assert gci.kind[0] in ("monotone", "oscillatory", "divergent", "converged")
-    assert np.isfinite(gci.uncertainty[0]) or gci.kind[0] == "divergent"
+    # the row is the ladder's: its three values are the levels' ensemble means, and its
+    # kind follows their differences (the order and GCI arithmetic is tested on
+    # manufactured sequences in test_convergence)
+    levels = pd.read_csv(res / "convergence_levels.csv").sort_values("dp")
+    f = levels.max_scour_depth.to_numpy()
+    np.testing.assert_allclose(gci.loc[0, ["f1", "f2", "f3"]].to_numpy(float), f, rtol=1e-12)
+    e21, e32 = f[1] - f[0], f[2] - f[1]
+    if e21 == 0.0:
+        expected = {"converged"}
+    elif e32 == 0.0 or e21 * e32 < 0.0:
+        expected = {"oscillatory", "divergent"} if e32 != 0.0 else {"divergent"}
+    else:
+        expected = {"monotone", "divergent"}  # divergent: no positive order solves it
+    assert gci.kind[0] in expected
+    assert np.isfinite(gci.uncertainty[0]) == (gci.kind[0] != "divergent")
     assert len(pd.read_csv(res / "knobs.csv")) == 2
     for name in ("convergence_cost_vs_error", "fig8_scour_vs_barrier_height_gci",
                  "fig9_scour_vs_apron_length_gci"):

@@ -12,8 +12,8 @@ parameters:
   bed_layer: {thickness: 0.06}
   reservoir: {length: 0.5, depth: 0.2}
 tank: {length: 2.0, height: bed_layer.thickness + reservoir.depth + 0.14}
-# unyielded bed held rigid (solver/rheology.py): it meets PHYSICS.md case 6 and keeps
-# the bed outside the scour zone still; the regularised mu0 plateau creeps (viscous)
+# unyielded bed held at rest until the flow or a face steeper than phi releases it
+# (docs/sediment_model.md); the regularised mu0 plateau (viscous) creeps
 sediment: {material: pvc, unyielded: rigid}
 fluid:
   reservoir: {phase: water, x: [0.0, reservoir.length],

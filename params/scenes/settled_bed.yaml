@@ -7,8 +7,8 @@ parameters:
   sediment_layer: {thickness: 0.10}
   water_layer: {depth: 0.25}
 tank: {length: 0.5, height: sediment_layer.thickness + water_layer.depth + 0.05}
-# unyielded bed held rigid (solver/rheology.py): it meets PHYSICS.md case 6 and keeps
-# the bed outside the scour zone still; the regularised mu0 plateau creeps (viscous)
+# unyielded bed held at rest until the flow or a face steeper than phi releases it
+# (docs/sediment_model.md); the regularised mu0 plateau (viscous) creeps
 sediment: {material: pvc, unyielded: rigid}
 fluid:
   water: {phase: water, x: [0.0, tank.length],

@@ -13,8 +13,8 @@ parameters:
   apron: {length: 0.50}
   barrier: {height: 0.025, length: 0.10}
 tank: {length: 3.0, height: 0.8}
-# unyielded bed held rigid (solver/rheology.py): it meets PHYSICS.md case 6 and keeps
-# the bed outside the scour zone still; the regularised mu0 plateau creeps (viscous)
+# unyielded bed held at rest until the flow or a face steeper than phi releases it
+# (docs/sediment_model.md); the regularised mu0 plateau (viscous) creeps
 sediment: {material: pvc, unyielded: rigid}
 solids:
   apron_floor: {x: [0.0, dam.x + apron.length], z: [0.0, floor.level]}

@@ -8,8 +8,8 @@ parameters:
   slope: {angle_deg: 21.0, height: 0.08, crest: 0.05}
   water_layer: {depth: 0.15}
 tank: {length: 0.6, height: water_layer.depth + 0.05}
-# unyielded bed held rigid (solver/rheology.py): it meets PHYSICS.md case 6 and keeps
-# the bed outside the scour zone still; the regularised mu0 plateau creeps (viscous)
+# unyielded bed held at rest until the flow or a face steeper than phi releases it
+# (docs/sediment_model.md); the regularised mu0 plateau (viscous) creeps
 sediment: {material: pvc, unyielded: rigid}
 fluid:
   water: {phase: water, x: [0.0, tank.length], z: [0.0, water_layer.depth]}

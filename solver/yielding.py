@@ -1,0 +1,72 @@
+"""Hold and release of unyielded bed (sediment.unyielded = rigid), with hysteresis
+(docs/sediment_model.md).
+
+A held bed particle is at rest in the lab frame (solver/integrator.py). It is released
+when the stress driving it exceeds its strength:
+  * shear of the flow above: the bed shear stress tau_b of its column (solver/skeleton.py)
+    against the Shields critical stress of a surface grain plus the Mohr-Coulomb strength
+    of the overburden above the particle's top, tau_c + c + tan(phi) rho' g d_top;
+  * gravity on a face: the particle lies wholly above the repose surface at the
+    friction angle (the face there is steeper than phi).
+A released particle moves with the Bingham-Cross viscosity and is held again only when
+it is slow (|u| < sediment.rest_speed), no face is in excess there and the flow's drive
+has fallen below sediment.hold_ratio of its strength: release and hold thresholds
+differ, so a particle at the threshold does not flicker. Holding a particle removes its
+momentum m u (at most m rest_speed); the removed momentum and energy are tallied.
+"""
+
+import math
+
+from numba import njit
+
+from .skeleton import column_of
+
+# entries of the tally array update_holds accumulates into
+RELEASES, HOLDS, REMOVED_PX, REMOVED_PZ, REMOVED_ABS, REMOVED_KE = range(6)
+TALLY_SIZE = 6
+
+
+@njit(cache=True)
+def drive_ratio(tau_b, depth_top, yp):
+    """Bed shear stress over the strength of a bed particle whose top lies depth_top
+    below the smoothed surface."""
+    strength = yp.critical_stress + yp.cohesion + \
+        yp.tan_phi * yp.rho_buoyant * yp.g_abs * depth_top
+    if strength <= 0.0:
+        return math.inf if tau_b > 0.0 else 0.0
+    return tau_b / strength
+
+
+@njit(cache=True)
+def update_holds(x, z, vx, vz, mass, phase, is_fluid, cv, sed_phase, x_lo, dp, surface,
+                 repose, tau_b, yp, frozen, tally):
+    """One pass of the hold/release state machine of the module docstring."""
+    ncol = surface.shape[0]
+    rest2 = yp.rest_speed * yp.rest_speed
+    for a in range(x.shape[0]):
+        if not (is_fluid[a] and phase[a] == sed_phase):
+            continue
+        c = column_of(x[a], x_lo, dp, ncol)
+        z_s = surface[c]
+        if cv[a] < yp.bed_fraction or not math.isfinite(z_s):
+            if frozen[a]:  # no longer bed: a grain in transport is never held
+                frozen[a] = False
+                tally[RELEASES] += 1.0
+            continue
+        ratio = drive_ratio(tau_b[c], max(z_s - z[a] - 0.5 * dp, 0.0), yp)
+        excess = z[a] - 0.5 * dp > repose[c]
+        if frozen[a]:
+            if ratio > 1.0 or excess:
+                frozen[a] = False
+                tally[RELEASES] += 1.0
+        else:
+            speed2 = vx[a] * vx[a] + vz[a] * vz[a]
+            if ratio < yp.hold_ratio and not excess and speed2 < rest2:
+                frozen[a] = True
+                tally[HOLDS] += 1.0
+                tally[REMOVED_PX] += mass[a] * vx[a]
+                tally[REMOVED_PZ] += mass[a] * vz[a]
+                tally[REMOVED_ABS] += mass[a] * math.sqrt(speed2)
+                tally[REMOVED_KE] += 0.5 * mass[a] * speed2
+                vx[a] = 0.0
+                vz[a] = 0.0
