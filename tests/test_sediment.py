@@ -12,6 +12,7 @@ from solver.diagnostics import Recorder, front_position
 from solver.errors import InputError
 from solver.geometry import SEDIMENT
 from solver.scene import Scene, load_scene, resolve_path
+from solver.scene import _apply_override as apply_override
 from solver.simulation import Simulation
 
 
@@ -137,8 +138,7 @@ def _slope_run(angle, dp=0.01, t_end=1.5, dry=False, extra=()):
     if dry:  # the same wedge in air
         raw["fluid"].pop("water")
     for item in extra:
-        key, value = item.split("=")
-        raw.setdefault("sediment", {})[key.split(".")[1]] = yaml.safe_load(value)
+        apply_override(raw, *item.split("=", 1))
     scene = Scene(raw, "slope")
     top0 = surface_profile(Simulation(scene).p, dp, 0.6)
     sim = Simulation(scene)
