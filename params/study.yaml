@@ -24,6 +24,9 @@ refine: {max_height_mm: 50}
 profile_time: 1.8                    # s; Fig 7 bed profiles (before the reflected wave)
 snapshot_times: [1.2, 1.8]           # s; Fig 5/6 snapshots
 threads_per_case: 1
+# compiled kernels of the jobs (NUMBA_CACHE_DIR): on a cluster, a folder every node
+# can write; the installed package's own folder may be read-only there
+numba_cache_dir: .snakemake/numba_cache
 fill_last_round: true                # the cases of a round the grid leaves short share all cores
 extra_set: []                        # further --set key=value for every case
 resources:

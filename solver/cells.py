@@ -102,14 +102,3 @@ def counting_sort(x, z, grid):
         order[fill[c]] = i
         fill[c] += 1
     return order, cell_start
-
-
-def neighbour_pairs_bruteforce(x, z, radius, period=0.0):
-    """All pairs (a, b), a != b, closer than radius: the reference for tests."""
-    dx = x[:, None] - x[None, :]
-    if period > 0.0:
-        dx = dx - period * np.round(dx / period)
-    dz = z[:, None] - z[None, :]
-    close = dx * dx + dz * dz < radius * radius
-    np.fill_diagonal(close, False)
-    return {(int(a), int(b)) for a, b in zip(*np.nonzero(close), strict=True)}

@@ -1,7 +1,9 @@
-"""Command line: python -m solver run | bench (INTERFACES.md)."""
+"""Command line: python -m solver run | bench | query | plot (docs/interfaces.md)."""
 
 import argparse
 import json
+import logging
+import math
 import os
 import resource
 import statistics
@@ -11,13 +13,16 @@ from pathlib import Path
 
 import numba
 import pandas as pd
-import yaml
 
-from . import reference_data
+from . import __version__, reference_data
 from .errors import InputError, StabilityError
 
 EXIT_INPUT = 2
 EXIT_UNSTABLE = 3
+EXIT_OUTPUT = 4  # the output could not be written (disk full, permissions)
+EXIT_INTERRUPTED = 130  # Ctrl-C, as a shell reports SIGINT
+
+log = logging.getLogger("solver")
 
 
 def _threads(k):
@@ -28,56 +33,22 @@ def _threads(k):
     return numba.get_num_threads()
 
 
-def execute_run(scene_name, out, overrides=(), dp=None, t_end=None, progress=True,
-                snapshots=False):
-    """Run one scene and write out/run.nc (atomically) and out/scene.resolved.yaml.
-
-    Everything is validated before `out` is created, so bad input leaves nothing."""
-    from .diagnostics import Recorder
-    from .output import build_dataset, write_atomic
-    from .scene import load_scene
-    from .simulation import Simulation
-
-    scene = load_scene(scene_name, overrides, dp=dp, t_end=t_end)
-    sim = Simulation(scene)  # geometry errors surface here, before `out` exists
-    recorder = Recorder(sim)
-    out = Path(out)
-    hook = recorder.sample
-    if snapshots:
-        from .snapshots import SnapshotWriter
-
-        writer = SnapshotWriter(out / "particles")
-
-        def hook(s):
-            recorder.sample(s)
-            writer.write(s)
-
-    sim.run(scene.values["time"]["t_end"], scene.values["time"]["output_interval"],
-            on_output=hook, progress=progress)
-    out.mkdir(parents=True, exist_ok=True)
-    write_atomic(build_dataset(sim, recorder), out / "run.nc")
-    (out / "scene.resolved.yaml").write_text(
-        yaml.safe_dump({"scene": scene.name, "parameters": scene.flat}, sort_keys=True))
-    print(f"wrote {out / 'run.nc'}: {sim.steps} steps, {sim.p.n} particles, "
-          f"{sim.wall_time_s:.1f} s wall", file=sys.stderr)
-    return sim
-
-
 def cmd_run(args):
+    from .run import execute
+
     _threads(args.threads)
-    execute_run(args.scene, args.out, args.set or (), args.dp, args.t_end,
-                progress=not args.no_progress, snapshots=args.snapshots)
+    execute(args.scene, args.out, args.set or (), args.dp, args.t_end,
+            progress=not args.no_progress, snapshots=args.snapshots)
     return 0
 
 
 def bench(scene_name, dp=None, steps=200, threads=None, repeats=3, overrides=()):
     """Benchmark the time loop: JIT (first step) excluded, median of `repeats` runs."""
-    from .scene import load_scene
-    from .simulation import Simulation
+    from .run import start
 
     k = _threads(threads)
-    scene = load_scene(scene_name, overrides, dp=dp)
-    sim = Simulation(scene)
+    run = start(scene_name, overrides, dp=dp)
+    sim, scene = run.sim, run.scene
     t0 = time.perf_counter()
     sim.step()
     first = time.perf_counter() - t0
@@ -130,18 +101,16 @@ def cmd_bench(args):
 
 
 def cmd_query(args):
-    from .database import open_study, parse_where, query_table
+    from .analysis.database import parse_where, query_table
 
-    path = Path(args.results)
-    if not path.exists():
-        raise InputError("RESULTS", f"no such file: {path}")
-    try:
-        where = parse_where(args.where)
-        with open_study(path) as ds:
+    where = parse_where(args.where)
+    with open_dataset(args.results, "RESULTS") as ds:
+        try:
             table = query_table(ds, where, args.var)
-    except (KeyError, ValueError) as exc:
-        raise InputError("--where" if "selector" in str(exc) or "key=value" in str(exc)
-                         else "--var", str(exc).strip("'\"")) from None
+        except InputError as exc:
+            if exc.parameter == "--var":
+                raise
+            raise InputError(f"--where {exc.parameter}", exc.problem) from None
     if args.csv:
         print(table.to_csv(index=False), end="")
     else:
@@ -151,39 +120,76 @@ def cmd_query(args):
 
 
 def cmd_plot(args):
-    from .plots import plot_run
+    from .analysis.plots import plot_run
+    from .run import check_output_dir
 
     path = Path(args.run)
-    if not path.exists():
-        raise InputError("RUN", f"no such file: {path}")
+    with open_dataset(path, "RUN") as ds:
+        if "free_surface_elevation" not in ds or "scene_yaml" not in ds.attrs:
+            raise InputError("RUN", f"{path} is not a run's run.nc (a study.nc is plotted "
+                                    "by the workflow's figures rule)")
     out = Path(args.out or path.with_name("snapshots.png"))
+    check_output_dir(out.parent)
     plot_run(path, args.times, out)
-    print(f"wrote {out}", file=sys.stderr)
+    log.info("wrote %s", out)
     return 0
 
 
+def open_dataset(path, what):
+    """xarray.open_dataset with a one-line error for a missing or unreadable file."""
+    import xarray as xr
+
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(what, f"no such file: {path}")
+    try:
+        return xr.open_dataset(path)
+    except (OSError, ValueError) as exc:
+        raise InputError(what, f"{path} is not a readable netCDF file ({exc})") from None
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """Usage errors as one line naming the argument (exit 2), like every input error."""
+
+    def error(self, message):
+        self.exit(EXIT_INPUT, f"error: {message} (python -m solver {self.prog.split()[-1]} "
+                              "--help)\n")
+
+
 def parser():
-    ap = argparse.ArgumentParser(prog="python -m solver", description=__doc__)
+    ap = OneLineParser(prog="python -m solver", description=__doc__)
+    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    ap.add_argument("-q", "--quiet", action="store_true", help="warnings and errors only")
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run one scene and write DIR/run.nc")
-    run.add_argument("scene", help="scene YAML file or a name under params/scenes/")
-    run.add_argument("--out", required=True, help="output folder")
+    run.add_argument("scene", help="scene YAML file, or the name of one in ./params/scenes/ "
+                                   "or among the packaged scenes (e.g. study_case)")
+    run.add_argument("--out", required=True, metavar="DIR", help="output folder")
     run.add_argument("--set", action="append", metavar="KEY=VALUE",
-                     help="override a scene parameter by its dotted name")
-    run.add_argument("--dp", type=float, help="particle spacing (overrides resolution.dp)")
-    run.add_argument("--t-end", type=float, help="physical end time (overrides time.t_end)")
-    run.add_argument("--threads", type=int, help="Numba threads (default: all cores)")
-    run.add_argument("--no-progress", action="store_true", help="no progress bar")
+                     help="override a scene parameter by its dotted name, SI units "
+                          "(e.g. barrier.height=0.05 for 50 mm)")
+    run.add_argument("--dp", type=positive_float, metavar="M",
+                     help="particle spacing in m (overrides resolution.dp)")
+    run.add_argument("--t-end", type=positive_float, metavar="S",
+                     help="physical end time in s (overrides time.t_end)")
+    run.add_argument("--threads", type=int, metavar="K", help="Numba threads (default: all "
+                                                                "cores)")
+    run.add_argument("--no-progress", action="store_true",
+                     help="no progress bar (it is shown only on a terminal anyway)")
     run.add_argument("--snapshots", action="store_true",
-                     help="also write particle snapshots DIR/particles/*.vtu (meshio)")
+                     help="also write particle snapshots DIR/particles/*.vtu (meshio) and "
+                          "their ParaView time series DIR/particles.pvd")
     run.set_defaults(func=cmd_run)
-    b = sub.add_parser("bench", help="time the solver on a scene")
-    b.add_argument("--scene", default="dam_break_study_rigid")
-    b.add_argument("--dp", type=float)
-    b.add_argument("--steps", type=int, default=200)
-    b.add_argument("--threads", type=int)
-    b.add_argument("--repeats", type=int, default=3)
-    b.add_argument("--set", action="append", metavar="KEY=VALUE")
+    b = sub.add_parser("bench", help="time the solver on a scene (JIT excluded, median of "
+                                     "repeats)")
+    b.add_argument("--scene", default="dam_break_study_rigid", help="scene file or name")
+    b.add_argument("--dp", type=positive_float, metavar="M", help="particle spacing in m "
+                   "(with --compare-pysph: PySPH's dx, default 0.03)")
+    b.add_argument("--steps", type=int, default=200, help="time steps per repeat")
+    b.add_argument("--threads", type=int, metavar="K", help="Numba threads (default: all)")
+    b.add_argument("--repeats", type=int, default=3, help="repeats; the median is reported")
+    b.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a scene parameter by its dotted name")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.add_argument("--compare-pysph", action="store_true",
                    help="PySPH 1.0b2's dam_break_2d against our dam_break_ko, same dx")
@@ -193,25 +199,47 @@ def parser():
     b.set_defaults(func=cmd_bench)
     q = sub.add_parser("query", help="print a selection of a study or run dataset")
     q.add_argument("results", metavar="RESULTS.nc")
-    q.add_argument("--where", default="", help="e.g. L=0.5,H=0.025,time=1.8")
-    q.add_argument("--var", help="one variable")
+    q.add_argument("--where", default="",
+                   help="coordinates in SI units, e.g. L=0.5,H=0.025,time=1.8 (m, m, s)")
+    q.add_argument("--var", help="one variable (default: all)")
     q.add_argument("--csv", action="store_true", help="CSV instead of a text table")
     q.set_defaults(func=cmd_query)
     pl = sub.add_parser("plot", help="free surface and bed of a run at some instants")
-    pl.add_argument("run", metavar="RUN.nc")
-    pl.add_argument("--times", type=float, nargs="+", default=[0.25, 0.5, 0.75])
+    pl.add_argument("run", metavar="RUN.nc", help="a run's run.nc (not study.nc)")
+    pl.add_argument("--times", type=float, nargs="+", default=[0.25, 0.5, 0.75],
+                    metavar="S", help="instants in s")
     pl.add_argument("--out", help="PNG file (default: snapshots.png beside RUN.nc)")
     pl.set_defaults(func=cmd_plot)
     return ap
 
 
+def positive_float(text):
+    """argparse type: a positive finite number (a one-line usage error otherwise)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    return value
+
+
 def main(argv=None):
     args = parser().parse_args(argv)
+    logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO,
+                        format="%(levelname)s: %(message)s" if args.quiet else "%(message)s")
+    logging.captureWarnings(True)  # the solver's warnings through logging, not the bar
     try:
         return args.func(args)
     except InputError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        log.error("error: %s", exc)
         return EXIT_INPUT
     except StabilityError as exc:
-        print(f"unstable: {exc}", file=sys.stderr)
+        log.error("unstable: %s", exc)
         return EXIT_UNSTABLE
+    except OSError as exc:
+        log.error("cannot write the output: %s", exc)
+        return EXIT_OUTPUT
+    except KeyboardInterrupt:
+        log.error("interrupted: nothing was written")
+        return EXIT_INTERRUPTED

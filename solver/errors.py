@@ -6,6 +6,7 @@ class InputError(ValueError):
 
     def __init__(self, parameter: str, problem: str):
         self.parameter = parameter
+        self.problem = problem
         super().__init__(f"{parameter}: {problem}")
 
 

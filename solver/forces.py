@@ -96,15 +96,6 @@ def bits_float(typingctx, bits):
 
 
 @njit(cache=True)
-def max_nonnegative(values):
-    """max of non-negative floats through their bits (tests float_bits against max)."""
-    bits = 0
-    for v in values:
-        bits = max(bits, float_bits(v))
-    return bits_float(bits)
-
-
-@njit(cache=True)
 def pair_geometry(xa, za, xb, zb, period, inv_period, inv_h, support2):
     """(dx, dz, r^2, q, t = 1 - q/2) of a listed pair; t = 0 outside the support (the list
     holds a skin beyond 2h) and for a pair on one spot, which then contributes nothing."""

@@ -10,6 +10,7 @@ warnings). Solids (tank walls and solid blocks) keep only the sites within
 
 import dataclasses
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -44,7 +45,8 @@ def boundary_layers(values) -> int:
     return need if given is None else given
 
 
-def _check_block(section, name, block, length, height, dp, warnings, may_vanish):
+def _check_block(section, name, block, length, height, dp, warnings, may_vanish,
+                 max_rounding):
     """Inside the tank, at least two particles across, faces on the lattice."""
     x0, x1 = block["x"]
     z0, z1 = block["z"]
@@ -62,6 +64,12 @@ def _check_block(section, name, block, length, height, dp, warnings, may_vanish)
             if off > 1e-6:
                 warnings.append(f"{where}: face {v:g} is not on the dp lattice; "
                                 f"rounded to {round(v / dp) * dp:g}")
+        rounded = (round(hi / dp) - round(lo / dp)) * dp
+        change = abs(rounded - (hi - lo)) / (hi - lo)
+        if change > max_rounding:
+            raise InputError(where, f"extent {hi - lo:g} m becomes {rounded:g} m on the "
+                                    f"dp = {dp:g} m lattice ({100 * change:.0f} % > "
+                                    f"resolution.max_rounding); choose a dp that divides it")
     return True
 
 
@@ -122,6 +130,43 @@ def _hydrostatic_pressure(fluid, solid, rho0_site, g_abs, dp, n_layers):
     return p
 
 
+# Memory of a run, for refusing one that cannot fit before allocating it: bytes per
+# lattice site while the geometry is built (coordinates and masks), and per particle
+# during the run (state, neighbour list and cells), with a safety factor of about 2.5
+# over the peak resident memory measured (docs/performance.md).
+SITE_BYTES = 48
+PARTICLE_BYTES = 2048
+
+
+def available_memory() -> int:
+    """Bytes the machine can still give (MemAvailable), or its physical memory."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+
+
+def estimated_particles(fluids, length, height, dp, nl) -> int:
+    fluid = sum((b["x"][1] - b["x"][0]) * (b["z"][1] - b["z"][0]) for b in fluids.values())
+    walls = 2.0 * (length + height) * nl * dp
+    return int((fluid + walls) / dp**2)
+
+
+def _check_memory(values, fluids, length, height, dp, nl):
+    sites = (length / dp + 2 * nl + 1) * (height / dp + nl + 1)
+    n = estimated_particles(fluids, length, height, dp, nl)
+    need = sites * SITE_BYTES + n * PARTICLE_BYTES
+    have = values["resolution"]["memory_fraction"] * available_memory()
+    if need > have:
+        raise InputError("resolution.dp", f"{dp:g} m needs about {n:.3g} particles and "
+                                          f"{need / 2**30:.1f} GiB, more than the "
+                                          f"{have / 2**30:.1f} GiB this machine can give")
+
+
 def build(values) -> Geometry:
     """Particles of a validated scene (raises InputError for impossible geometry)."""
     tank = values["tank"]
@@ -138,11 +183,14 @@ def build(values) -> Geometry:
         raise InputError("resolution.dp", f"{dp:g} m is too coarse for a "
                                           f"{length:g} x {height:g} m tank")
 
+    rounding = values["resolution"]["max_rounding"]
     fluids = {n: b for n, b in values["fluid"].items()
-              if _check_block("fluid", n, b, length, height, dp, warnings, False)}
+              if _check_block("fluid", n, b, length, height, dp, warnings, False, rounding)}
     solids = {n: b for n, b in values["solids"].items()
-              if _check_block("solids", n, b, length, height, dp, warnings, b["optional"])}
+              if _check_block("solids", n, b, length, height, dp, warnings, b["optional"],
+                              rounding)}
 
+    _check_memory(values, fluids, length, height, dp, nl)
     pad = 0 if periodic else nl
     i = np.arange(-pad, int(round(length / dp)) + pad + 1)
     j = np.arange(-nl, int(math.ceil(height / dp - 1e-9)))

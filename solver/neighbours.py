@@ -25,7 +25,7 @@ row of an (n, width) int32 table per particle; the width grows when a particle h
 import numpy as np
 from numba import njit, prange
 
-from .cells import cell_of, cell_run, counting_sort, make_grid, min_image, row_segments
+from .cells import cell_of, cell_run, min_image, row_segments
 
 
 def search_radius(h, cfl, mach):
@@ -172,19 +172,3 @@ class NeighbourList:
         """The step's list: the kept pairs closer than `radius` (after `holds`)."""
         self._step.fill(_select, x, z, self.period, self.inv_period, radius * radius,
                         self._kept.table, self._kept.count)
-
-    def pairs(self):
-        """Set of (a, b) pairs, for tests."""
-        return {(a, int(b)) for a in range(len(self.count))
-                for b in self.table[a, :self.count[a]]}
-
-
-def neighbour_pairs_cells(x, z, radius, periodic=False, x_lo=0.0, period=0.0, is_fluid=None):
-    """Pairs found through the cell list and the neighbour list, in the caller's original
-    indices (for tests; all particles are fluid unless is_fluid says otherwise)."""
-    fluid = np.ones(len(x), np.bool_) if is_fluid is None else np.asarray(is_fluid, np.bool_)
-    grid = make_grid(x, z, radius, periodic, x_lo, period)
-    order, cell_start = counting_sort(x, z, grid)
-    nl = NeighbourList(len(x), width=4)
-    nl.build(x[order], z[order], fluid[order], cell_start, grid, radius)
-    return {(int(order[a]), int(order[b])) for a, b in nl.pairs()}

@@ -5,10 +5,12 @@ import os
 import resource
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
+import yaml
 
 from . import __version__
 
@@ -60,6 +62,15 @@ VARIABLES = {
 }
 
 
+# Simulated time has no calendar date: CF's time units need a reference ("seconds
+# since"), so time is a plain coordinate in seconds with axis T (docs/datasets.md).
+TIME_ATTRS = {"units": "s", "long_name": "simulated time from the start of the run",
+              "axis": "T"}
+X_ATTRS = {"units": "m", "long_name": "distance from the upstream wall", "axis": "X"}
+# cumulative counts stored as integers
+COUNTERS = ("n_suspended", "n_held", "n_releases", "n_holds", "step_count", "n_outside")
+
+
 def git_commit() -> str:
     try:
         out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
@@ -69,39 +80,61 @@ def git_commit() -> str:
         return "unknown"
 
 
-def _attr_value(v):
-    """netCDF-friendly attribute (bools become 0/1, None is dropped by the caller)."""
-    if isinstance(v, bool):
-        return int(v)
-    if isinstance(v, list):
-        return np.asarray(v, dtype=float).ravel()
-    return v
+def scene_yaml(scene) -> str:
+    """The resolved scene as YAML text: one attribute of run.nc (CF attribute names
+    may not hold the scene's dotted names) and the run's scene.resolved.yaml."""
+    return yaml.safe_dump({"scene": scene.name, "parameters": scene.flat}, sort_keys=True)
+
+
+def run_parameters(ds) -> dict:
+    """The resolved scene parameters of a run.nc dataset, by dotted name."""
+    return yaml.safe_load(ds.attrs["scene_yaml"])["parameters"]
+
+
+def encoding(ds: xr.Dataset) -> dict:
+    """netCDF encoding: compressed data variables; coordinates without a fill value
+    (CF: a coordinate has no missing values); integer variables as 32-bit."""
+    enc = {}
+    for name, var in ds.variables.items():
+        e = {}
+        if name in ds.coords:
+            e["_FillValue"] = None
+        elif var.ndim:
+            e.update(zlib=True, complevel=4)
+        if np.issubdtype(var.dtype, np.integer):
+            e["dtype"] = "int32"
+        enc[name] = e
+    return enc
 
 
 def build_dataset(sim, recorder) -> xr.Dataset:
     time = np.asarray(recorder.series["time"])
     coords = {
-        "time": ("time", time, {"units": "s", "long_name": "physical time",
-                                "standard_name": "time", "axis": "T"}),
-        "x": ("x", recorder.x, {"units": "m", "long_name": "distance from the upstream wall",
-                                "axis": "X"}),
+        "time": ("time", time, TIME_ATTRS),
+        "x": ("x", recorder.x, X_ATTRS),
     }
     data = {}
     for name, values in recorder.series.items():
         if name == "time":
             continue
         units, long_name = VARIABLES[name]
-        data[name] = ("time", np.asarray(values), {"units": units, "long_name": long_name})
+        values = np.asarray(values)
+        if name in COUNTERS:
+            values = values.astype(np.int32)
+        data[name] = ("time", values, {"units": units, "long_name": long_name})
     for name, values in recorder.profiles.items():
         units, long_name = VARIABLES[name]
         data[name] = (("time", "x"), np.vstack(values), {"units": units, "long_name": long_name})
     ds = xr.Dataset(data, coords=coords)
-    attrs = {k: _attr_value(v) for k, v in sorted(sim.scene.flat.items())}
     m, p = sim.model, sim.p
-    attrs.update({
+    attrs = {
         "Conventions": "CF-1.8",
         "title": f"SPH run of scene {sim.scene.name}",
+        "institution": "dam-scour-sph",
+        "source": f"dam-scour-sph {__version__} (2-D weakly compressible SPH)",
         "scene": sim.scene.name,
+        "scene_yaml": scene_yaml(sim.scene),
+        "t_end": float(sim.scene.values["time"]["t_end"]),
         "dp": m.dp, "h": m.h, "c0": m.c0,
         "n_particles": int(p.n), "n_fluid": int(p.is_fluid.sum()),
         "n_boundary": int((~p.is_fluid).sum()), "n_boundary_layers": sim.geometry.n_layers,
@@ -115,7 +148,7 @@ def build_dataset(sim, recorder) -> xr.Dataset:
         "config_sha256": sim.scene.sha256,
         "history": f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')} "
                    f"{' '.join(sys.argv)}",
-    })
+    }
     for k, v in sim.criterion_counts.items():
         attrs[f"dt_limit_{k}_steps"] = v
         attrs[f"dt_limit_{k}_fraction"] = v / sim.steps if sim.steps else 0.0
@@ -128,9 +161,12 @@ def build_dataset(sim, recorder) -> xr.Dataset:
 def write_atomic(ds: xr.Dataset, path: Path):
     """Write to a temporary name in the same folder, then rename (no half-written file)."""
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.partial")
+    # a unique temporary name: two writers of one path do not collide
+    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
+    os.close(fd)
+    tmp = Path(name)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding(ds))
         os.replace(tmp, path)
     finally:
         if tmp.exists():

@@ -69,9 +69,3 @@ class Particles:
         """The ghost velocities gathered in this evaluation serve the next one."""
         self.ghost_vx, self.ghost_vx_out = self.ghost_vx_out, self.ghost_vx
         self.ghost_vz, self.ghost_vz_out = self.ghost_vz_out, self.ghost_vz
-
-    def by_pid(self, name):
-        """An array in the original particle order (for reproducible output)."""
-        out = np.empty_like(getattr(self, name))
-        out[self.pid] = getattr(self, name)
-        return out

@@ -72,17 +72,15 @@ def run_ours(dx, tf, threads):
     """Our dam_break_ko with L = 1 (the PySPH geometry) at the same dx."""
     import numba
 
-    from .diagnostics import Recorder
-    from .scene import load_scene
-    from .simulation import Simulation
+    from .run import start
 
     numba.set_num_threads(threads)
-    over = ["column.width=1.0", f"time.t_end={tf}", "time.output_interval=0.05"]
-    warm = Simulation(load_scene("dam_break_ko", over, dp=dx))
-    warm.step()
-    sim = Simulation(load_scene("dam_break_ko", over, dp=dx))
-    rec = Recorder(sim)
-    sim.run(tf, 0.05, on_output=rec.sample, progress=False)
+    # PySPH's geometry at any dx: its faces need not lie on our lattice
+    over = ["column.width=1.0", f"time.t_end={tf}", "time.output_interval=0.05",
+            "resolution.max_rounding=1"]
+    start("dam_break_ko", over, dp=dx).sim.step()  # JIT compilation, not timed
+    run = start("dam_break_ko", over, dp=dx).advance()
+    sim, rec = run.sim, run.recorder
     n, steps = sim.p.n, sim.steps
     return {"wall_s": sim.wall_time_s, "particles": n, "steps": steps,
             "force_evaluations": sim.force_evaluations,

@@ -10,19 +10,23 @@ out-of-range values raise InputError naming the dotted parameter.
 
 import ast
 import copy
+import difflib
 import hashlib
 import json
 import math
 from dataclasses import dataclass
+from importlib.resources import files
 from pathlib import Path
 
 import yaml
 
 from .errors import InputError
 
-PARAMS_DIR = Path(__file__).resolve().parent.parent / "params"
-SCENE_DIR = PARAMS_DIR / "scenes"
-MATERIALS_FILE = PARAMS_DIR / "materials.yaml"
+# The packaged defaults (solver/data/); a study's own params/ folder (relative to the
+# working directory) comes first, so a user edits a copy, never the installed package.
+# setuptools installs the package unzipped, so its data files are plain files.
+PACKAGED_DIR = Path(str(files("solver.data")))
+USER_PARAMS_DIR = Path("params")
 MATERIAL_KEYS = ("density", "grain_diameter", "porosity", "friction_angle_deg", "cohesion",
                  "bingham_viscosity")
 
@@ -89,10 +93,19 @@ SCHEMA = {
         "height": _pos(),
         "periodic_x": Param("bool", False),
     },
-    "resolution": {"dp": _pos()},
+    "resolution": {
+        "dp": _pos(),
+        # faces off the dp lattice are rounded to it (noted in run.nc); a block whose
+        # extent that changes by more than this fraction is refused (a 75 mm barrier
+        # at dp = 0.03 would become 90 mm)
+        "max_rounding": _nonneg(0.05, hi=1.0),
+        # refuse a run whose estimated memory exceeds this fraction of the machine's
+        "memory_fraction": _pos(0.8, hi=1.0),
+    },
     "time": {"t_end": _pos(), "output_interval": _pos(0.05)},
     "physics": PHYSICS,
-    "water": {"density": _pos(1000.0), "viscosity": _nonneg(1.0e-3)},
+    # the pair viscosity is a harmonic mean, so a zero viscosity would give 0/0
+    "water": {"density": _pos(1000.0), "viscosity": _pos(1.0e-3)},
     "probe": {"x": Param("float"), "z": Param("float")},
     "sediment": {
         "material": Param("str", "pvc"),
@@ -319,8 +332,29 @@ def _block_extent(block, where):
     block["z"] = [min(zs), max(zs)]
 
 
-def load_materials():
-    return yaml.safe_load(MATERIALS_FILE.read_text())
+def materials_file() -> Path:
+    """params/materials.yaml of the study if there is one, else the packaged table."""
+    user = USER_PARAMS_DIR / "materials.yaml"
+    return user if user.is_file() else PACKAGED_DIR / "materials.yaml"
+
+
+def load_materials(path=None):
+    """The material table, each entry checked against the sediment schema."""
+    path = Path(path or materials_file())
+    table = read_yaml(path, "materials")
+    for name, entry in table.items():
+        if not isinstance(entry, dict):
+            raise InputError(f"materials.{name}", f"must be a mapping ({path})")
+        for key in MATERIAL_KEYS:
+            where = f"materials.{name}.{key}"
+            if key not in entry:
+                raise InputError(where, f"is missing ({path})")
+            _check(SCHEMA["sediment"][key], entry[key], where)
+        for key in entry:
+            if key not in (*MATERIAL_KEYS, "source"):
+                raise InputError(f"materials.{name}.{key}", "unknown key" + suggest(
+                    key, MATERIAL_KEYS))
+    return table
 
 
 def _fill_material(sed):
@@ -328,11 +362,49 @@ def _fill_material(sed):
     materials = load_materials()
     name = sed["material"]
     if name not in materials:
-        raise InputError("sediment.material",
-                         f"unknown material '{name}' (known: {', '.join(materials)})")
+        raise InputError("sediment.material", f"unknown material '{name}' (known: "
+                                              f"{', '.join(materials)})" + suggest(
+                                                  name, materials))
     for key in MATERIAL_KEYS:
         if sed[key] is None:
             sed[key] = float(materials[name][key])
+
+
+def suggest(word, known):
+    """'; did you mean X?' for a misspelt name, or nothing."""
+    close = difflib.get_close_matches(str(word), [str(k) for k in known], n=1)
+    return f"; did you mean '{close[0]}'?" if close else ""
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """YAML with duplicate mapping keys refused (PyYAML keeps the last silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise InputError(str(key), f"duplicate key (line {key_node.start_mark.line + 1})")
+            seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
+def read_yaml(path, what) -> dict:
+    """A YAML mapping from a file, with one-line errors naming `what`."""
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(what, f"{path} is a folder, not a YAML file")
+    try:
+        raw = yaml.load(path.read_text(), Loader=_UniqueKeyLoader)  # noqa: S506 (safe)
+    except InputError as exc:
+        raise InputError(what, f"{path}: {exc}") from None
+    except yaml.YAMLError as exc:
+        raise InputError(what, f"{path} is not valid YAML ({exc.__class__.__name__})") from None
+    except OSError as exc:
+        raise InputError(what, f"cannot read {path} ({exc.strerror})") from None
+    if not isinstance(raw, dict):
+        raise InputError(what, f"{path} must hold a YAML mapping")
+    return raw
 
 
 def _apply_override(raw, key, text):
@@ -356,7 +428,10 @@ def _apply_override(raw, key, text):
     if section in SCHEMA and leaf in SCHEMA[section]:
         raw.setdefault(section, {})[leaf] = value
         return
-    raise InputError(key, "unknown parameter (not in the scene)")
+    known = list(_flatten(params)) + [f"{sec}.{k}" for sec, spec in SCHEMA.items()
+                                       for k in spec]
+    known += [k for k in _flatten(raw) if not k.startswith("parameters.")]
+    raise InputError(key, "unknown parameter (not in the scene)" + suggest(key, known))
 
 
 class Scene:
@@ -373,7 +448,9 @@ class Scene:
             raise InputError("scene", "must be a YAML mapping")
         for key in raw:
             if key not in TOP_LEVEL:
-                raise InputError(key, "unknown key")
+                raise InputError(key, "unknown key" + suggest(key, TOP_LEVEL))
+        if not isinstance(raw.get("constraints") or {}, dict):
+            raise InputError("constraints", "must be a mapping of name: comparison")
         params = raw.get("parameters") or {}
         for key in params:
             if key in TOP_LEVEL:
@@ -381,6 +458,7 @@ class Scene:
         raw_flat = _flatten(params)
         raw_flat.update(_flatten({k: v for k, v in raw.items() if k in SCHEMA or k in BLOCKS}))
         ev = _Evaluator(raw_flat)
+        _check_resolution(ev, raw)
         out = {"name": raw.get("name", ""), "description": raw.get("description", ""),
                "parameters": {}}
         for name in _flatten(params):
@@ -404,7 +482,7 @@ class Scene:
                 raise InputError(section, "must be a mapping")
             for key in given:
                 if key not in spec:
-                    raise InputError(f"{section}.{key}", "unknown key")
+                    raise InputError(f"{section}.{key}", "unknown key" + suggest(key, spec))
             out[section] = {}
             for key, param in spec.items():
                 where = f"{section}.{key}"
@@ -420,7 +498,8 @@ class Scene:
                     raise InputError(f"{section}.{bname}", "must be a mapping")
                 for key in block:
                     if key not in spec:
-                        raise InputError(f"{section}.{bname}.{key}", "unknown key")
+                        raise InputError(f"{section}.{bname}.{key}",
+                                         "unknown key" + suggest(key, spec))
                 out[section][bname] = {}
                 for key, param in spec.items():
                     where = f"{section}.{bname}.{key}"
@@ -435,6 +514,8 @@ class Scene:
             out["sediment"] = {k: p.default for k, p in SCHEMA["sediment"].items()}
         if "sediment" in out:
             _fill_material(out["sediment"])
+        _check_times(out["time"])
+        _check_probe(out)
         return out
 
     @staticmethod
@@ -457,26 +538,79 @@ class Scene:
         return hashlib.sha256(text.encode()).hexdigest()
 
 
+# a run writes this many outputs at most: more is a mistaken output_interval
+MAX_OUTPUTS = 100_000
+
+
+def _check_resolution(ev, raw):
+    """dp against the tank before the scene's constraints, which may name a derived
+    length: an impossible dp is reported as resolution.dp."""
+    where = "resolution.dp"
+    if "dp" not in (raw.get("resolution") or {}):
+        raise InputError(where, "is required")
+    dp = _check(SCHEMA["resolution"]["dp"], ev.lookup(where, where), where)
+    tank = raw.get("tank") or {}
+    sizes = []
+    for key in ("length", "height"):
+        if key in tank:
+            name = f"tank.{key}"
+            sizes.append(_check(SCHEMA["tank"][key], ev.lookup(name, name), name))
+    if sizes and dp > min(sizes) / 4:
+        raise InputError(where, f"{dp:g} m is too coarse for a {min(sizes):g} m tank "
+                                "(at most a quarter of its smaller side)")
+
+
+def _check_times(time):
+    t_end, every = time["t_end"], time["output_interval"]
+    if t_end / every > MAX_OUTPUTS:
+        raise InputError("time.output_interval", f"{every:g} s gives {t_end / every:.3g} "
+                                                 f"outputs (at most {MAX_OUTPUTS})")
+
+
+def _check_probe(values):
+    probe, tank = values.get("probe"), values["tank"]
+    if probe is None:
+        return
+    for key, size in (("x", tank["length"]), ("z", tank["height"])):
+        if not 0.0 <= probe[key] <= size:
+            raise InputError(f"probe.{key}", f"{probe[key]:g} m is outside the tank "
+                                             f"[0, {size:g}] m")
+
+
+def scene_names() -> list[str]:
+    """Scenes a bare name can refer to: the study's params/scenes/, then the package's."""
+    names = {p.stem for d in (USER_PARAMS_DIR / "scenes", PACKAGED_DIR / "scenes")
+             if d.is_dir() for p in d.glob("*.yaml")}
+    return sorted(names)
+
+
 def resolve_path(scene: str) -> Path:
-    """A scene file path, or a bare name looked up under params/scenes/."""
+    """A scene file path, or a bare name looked up in params/scenes/ of the working
+    directory, then among the scenes shipped with the package."""
     p = Path(scene)
-    if p.suffix in (".yaml", ".yml") and p.exists():
-        return p
-    candidate = SCENE_DIR / f"{p.stem if p.suffix else scene}.yaml"
-    if candidate.exists():
-        return candidate
-    raise InputError("SCENE", f"no such scene file: {scene}")
+    if p.suffix in (".yaml", ".yml"):
+        if p.is_dir():
+            raise InputError("SCENE", f"{p} is a folder, not a scene file")
+        if p.exists():
+            return p
+    name = p.stem if p.suffix else scene
+    for folder in (USER_PARAMS_DIR / "scenes", PACKAGED_DIR / "scenes"):
+        candidate = folder / f"{name}.yaml"
+        if candidate.is_file():
+            return candidate
+    if p.is_dir():
+        raise InputError("SCENE", f"{p} is a folder, not a scene file")
+    raise InputError("SCENE", f"no such scene file or name: {scene}"
+                              + suggest(name, scene_names()))
 
 
 def load_scene(scene: str, overrides=(), dp=None, t_end=None) -> Scene:
     """Read, override and validate a scene (raises InputError on any problem)."""
+    for flag, value in (("--dp", dp), ("--t-end", t_end)):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise InputError(flag, f"must be a positive number, got {value:g}")
     path = resolve_path(scene)
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise InputError("SCENE", f"{path} is not valid YAML ({exc.__class__.__name__})") from None
-    if not isinstance(raw, dict):
-        raise InputError("SCENE", f"{path} must hold a YAML mapping")
+    raw = read_yaml(path, "SCENE")
     for item in overrides:
         key, sep, text = item.partition("=")
         if not sep or not key:

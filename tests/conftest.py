@@ -21,24 +21,18 @@ def run_scene(name, overrides=(), dp=None, t_end=None, every=None):
 
     `every` (s) collects particle snapshots (copies by particle id) for checks that
     need more than run.nc holds."""
-    from solver.diagnostics import Recorder
-    from solver.scene import load_scene
-    from solver.simulation import Simulation
+    from solver.run import start
 
-    scene = load_scene(name, overrides, dp=dp, t_end=t_end)
-    sim = Simulation(scene)
-    rec = Recorder(sim)
     snaps = []
 
     def hook(s):
-        rec.sample(s)
         if every is not None:
-            snaps.append({"t": s.t, **{k: s.p.by_pid(k) for k in ("x", "z", "vx", "vz", "rho")},
-                          "is_fluid": s.p.by_pid("is_fluid")})
+            order = np.argsort(s.p.pid)  # by particle id: comparable between instants
+            snaps.append({"t": s.t, **{k: getattr(s.p, k)[order].copy()
+                                       for k in ("x", "z", "vx", "vz", "rho", "is_fluid")}})
 
-    out = scene.values["time"]["output_interval"] if every is None else every
-    sim.run(scene.values["time"]["t_end"], out, on_output=hook, progress=False)
-    return sim, rec, snaps
+    run = start(name, overrides, dp=dp, t_end=t_end).advance(every=every, on_output=hook)
+    return run.sim, run.recorder, snaps
 
 
 def series(rec, name):

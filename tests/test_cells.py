@@ -1,11 +1,12 @@
 """Cell-linked list equals brute force on random clouds."""
 
 import numpy as np
+from helpers import neighbour_pairs_bruteforce, neighbour_pairs_cells
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from solver.cells import counting_sort, make_grid, neighbour_pairs_bruteforce
-from solver.neighbours import neighbour_pairs_cells, search_radius
+from solver.cells import counting_sort, make_grid
+from solver.neighbours import search_radius
 
 
 @settings(max_examples=60, deadline=None)

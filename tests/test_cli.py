@@ -8,6 +8,8 @@ import sys
 import pytest
 import xarray as xr
 
+from solver.output import run_parameters
+
 
 def solver(*args, cwd=None):
     return subprocess.run([sys.executable, "-m", "solver", *args], capture_output=True,
@@ -27,8 +29,10 @@ def test_run_writes_cf_dataset(tmp_path):
     for name, var in {**ds.data_vars, **ds.coords}.items():
         assert "units" in var.attrs and "long_name" in var.attrs, name
     assert ds.attrs["Conventions"] == "CF-1.8"
-    assert ds.attrs["tank.length"] == 1.0
-    assert ds.attrs["resolution.dp"] == 0.05
+    params = run_parameters(ds)
+    assert params["tank.length"] == 1.0
+    assert params["resolution.dp"] == 0.05
+    assert not [k for k in ds.attrs if "." in k]  # CF attribute names hold no dots
     for key in ("dp", "n_particles", "n_steps", "wall_time_s", "solver_version",
                 "config_sha256", "history"):
         assert key in ds.attrs
@@ -43,8 +47,9 @@ def test_set_overrides_derived_geometry(tmp_path):
                "--dp", "0.02", "--t-end", "0.02", "--no-progress")
     assert r.returncode == 0, r.stderr
     ds = xr.open_dataset(out / "run.nc")
-    assert ds.attrs["column.width"] == 0.2
-    assert ds.attrs["tank.length"] == pytest.approx(0.8)
+    params = run_parameters(ds)
+    assert params["column.width"] == 0.2
+    assert params["tank.length"] == pytest.approx(0.8)
 
 
 BAD = [
@@ -56,7 +61,10 @@ BAD = [
     (["--set", "fluid.water.x=[-0.1, 0.5]"], "fluid.water.x"),
     (["--set", "fluid.water.z=[0, 0.015]"], "fluid.water.z"),  # thinner than 2 dp
     (["--dp", "0.2"], "resolution.dp"),
-    (["--dp", "-0.01"], "resolution.dp"),
+    (["--dp", "-0.01"], "--dp"),
+    (["--dp", "abc"], "--dp"),
+    (["--dp", "nan"], "--dp"),
+    (["--dp", "5"], "resolution.dp"),
     (["--set", "probe.x=abc"], "probe.x"),
     (["--set", "nothing.here=3"], "nothing.here"),
 ]
@@ -113,4 +121,12 @@ def test_snapshots_are_vtk_particles(tmp_path):
     mesh = meshio.read(files[-1])
     ds = xr.open_dataset(out / "run.nc")
     assert len(mesh.points) == ds.attrs["n_particles"]
-    assert {"velocity", "density", "pressure", "phase"} <= set(mesh.point_data)
+    assert {"id", "velocity", "density", "pressure", "phase", "held"} <= set(mesh.point_data)
+    assert sorted(mesh.point_data["id"]) == list(range(len(mesh.points)))
+    # the ParaView collection names every snapshot with its physical time
+    import xml.etree.ElementTree as ET
+
+    sets = ET.parse(out / "particles.pvd").getroot().find("Collection").findall("DataSet")
+    assert [float(d.get("timestep")) for d in sets] == pytest.approx([0.0, 0.05, 0.1])
+    assert [(out / d.get("file")).resolve() for d in sets] == [f.resolve() for f in files]
+    assert not list(out.glob(".particles.*"))  # no staging folder left

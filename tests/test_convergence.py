@@ -6,8 +6,14 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
+import yaml
 
-from solver.convergence import coarse_uncertainty, ladder_table, observed_order, spread_uncertainty
+from solver.analysis.convergence import (
+    coarse_uncertainty,
+    ladder_table,
+    observed_order,
+    spread_uncertainty,
+)
 
 
 @pytest.mark.parametrize("p_true", [1.0, 2.0, 1.5])
@@ -102,7 +108,8 @@ def _fake_run(path, bump_at):
                      "eroded_area": ("time", [0.0, 0.001])},
                     coords={"time": t, "x": x},
                     attrs={"n_particles": 10, "n_steps": 5, "wall_time_s": 1.0,
-                           "dam.x": 1.0, "apron.length": 0.5})
+                           "scene_yaml": yaml.safe_dump(
+                               {"parameters": {"dam.x": 1.0, "apron.length": 0.5}})})
     ds.to_netcdf(path)
     return path
 
@@ -138,7 +145,7 @@ def _levels():
 
 
 def test_ladder_summary_is_the_ensemble_of_each_level():
-    from solver.convergence import ladder_summary
+    from solver.analysis.convergence import ladder_summary
 
     levels = ladder_summary(_levels())
     row = levels[levels.dp == 0.01].iloc[0]
@@ -154,7 +161,7 @@ def test_budget_table_combines_the_two_errors():
     sampling is 1.96 s / sqrt(k); the total their root sum of squares; k runs cost k
     times one. The recommendation for a budget picks the least total that fits, and
     none below the cheapest run."""
-    from solver.convergence import budget_table, gci_table, ladder_summary, recommend
+    from solver.analysis.convergence import budget_table, gci_table, ladder_summary, recommend
 
     levels = ladder_summary(_levels())
     gci = gci_table(levels, formal_order=2.0)

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from solver.database import bed_profile, max_scour_table, optimum, query_table, select
+from solver.analysis.database import bed_profile, max_scour_table, optimum, query_table, select
 
 
 @pytest.fixture()

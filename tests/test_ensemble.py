@@ -6,9 +6,14 @@ import pytest
 import xarray as xr
 from scipy import stats
 
-from solver.claims import claims_table
-from solver.database import case_table, optimum
-from solver.ensemble import indistinguishable, probability_least, t_interval, welch_interval
+from solver.analysis.claims import claims_table
+from solver.analysis.database import case_table, optimum
+from solver.analysis.ensemble import (
+    indistinguishable,
+    probability_least,
+    t_interval,
+    welch_interval,
+)
 
 L = np.array([0.25, 0.5, 0.75])
 H = np.array([0.0, 0.025, 0.05, 0.075, 0.1])

@@ -10,9 +10,10 @@ max of the time-step signal and the branch-free minimum image.
 
 import numpy as np
 import pytest
+from helpers import max_nonnegative
 
 from solver.cells import counting_sort, make_grid
-from solver.forces import ForceParams, gather_fields, interact, max_nonnegative
+from solver.forces import ForceParams, gather_fields, interact
 from solver.kernel import alpha_d
 from solver.neighbours import NeighbourList
 

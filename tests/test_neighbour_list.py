@@ -6,10 +6,11 @@ round-off."""
 import numpy as np
 import pytest
 from conftest import run_scene
+from helpers import by_pid, list_pairs, neighbour_pairs_bruteforce
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from solver.cells import counting_sort, make_grid, neighbour_pairs_bruteforce
+from solver.cells import counting_sort, make_grid
 from solver.neighbours import NeighbourList
 from solver.scene import load_scene
 from solver.simulation import Simulation
@@ -52,7 +53,7 @@ def test_kept_list_gives_the_pairs_of_the_moved_cloud_or_is_rebuilt(n, move, per
     assert held == (2.0 * step.max() + radius <= radius + skin)
     if held:
         nl.select(xs, zs, radius)
-        found = {(int(order[a]), int(order[b])) for a, b in nl.pairs()}
+        found = {(int(order[a]), int(order[b])) for a, b in list_pairs(nl)}
         assert found == expected_pairs(x1, z1, fluid, radius, period if periodic else 0.0)
 
 
@@ -71,8 +72,8 @@ class CheckedSimulation(Simulation):
         super().sort()
         p, m = self.p, self.model
         radius = m.h * 2.0 + m.cfl * m.h * max(self.speed / m.c0, m.mach_warning)
-        found = {(int(p.pid[a]), int(p.pid[b])) for a, b in self.neighbours.pairs()}
-        x, z, fluid = p.by_pid("x"), p.by_pid("z"), p.by_pid("is_fluid")
+        found = {(int(p.pid[a]), int(p.pid[b])) for a, b in list_pairs(self.neighbours)}
+        x, z, fluid = by_pid(p, "x"), by_pid(p, "z"), by_pid(p, "is_fluid")
         assert found == expected_pairs(x, z, fluid, radius), f"step {self.steps}"
         self.checked += 1
 

@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from conftest import ROOT, run_scene, series
+from helpers import by_pid
 
 from solver.errors import InputError, StabilityError
 from solver.scene import load_scene
@@ -188,7 +189,7 @@ def _assert_far_bed_stays(sim, rec, dp=0.02):
     start = Simulation(sim.scene).p  # t = 0: particles in pid order
     sed = start.is_fluid & (start.phase == 1)
     far = sed & (start.x > rec.x.max() - 0.3)
-    moved = np.hypot(sim.p.by_pid("x")[far] - start.x[far], sim.p.by_pid("z")[far] - start.z[far])
+    moved = np.hypot(by_pid(sim.p, "x")[far] - start.x[far], by_pid(sim.p, "z")[far] - start.z[far])
     assert far.sum() > 20 and np.median(moved) < dp
     assert series(rec, "deep_bed_displacement").max() < dp
 

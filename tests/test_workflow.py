@@ -12,7 +12,10 @@ import numpy as np
 import pandas as pd
 import pytest
 import xarray as xr
+import yaml
 from conftest import ROOT
+
+from solver.output import run_parameters
 
 TEST_CONFIG = ["--configfiles", "params/study.yaml", "params/study_test.yaml"]
 
@@ -66,8 +69,9 @@ def test_study_dataset_has_dimensions_and_provenance(finished):
     for key in ("solver_version", "git_commit", "config_sha256", "history", "Conventions"):
         assert key in ds.attrs
     # the sediment model is part of the provenance (study_case holds unyielded bed rigid)
-    assert ds.attrs["sediment.unyielded"] == "rigid"
-    assert ds.attrs["sediment.material"] == "pvc"
+    params = run_parameters(ds)
+    assert params["sediment.unyielded"] == "rigid"
+    assert params["sediment.material"] == "pvc"
     for name, var in ds.variables.items():
         assert "units" in var.attrs, name
     assert list(ds.barrier_height.values) == [0.0, 0.05]
@@ -125,16 +129,22 @@ def test_claims_table_is_computed(finished):
 def test_gather_refuses_a_run_of_another_case(finished, tmp_path):
     """A case's run.nc replaced by another case's: gather stops naming the file and the
     parameter, and the study database is not rewritten."""
-    from solver.study import gather
+    from solver.analysis.study import gather
+    from solver.errors import InputError
 
     runs = finished / "results" / "runs"
     other = runs / "L500_H50" / "r0" / "run.nc"
-    with pytest.raises(ValueError, match="apron.length"):
-        gather([(0.25, 0.0, 0, None, other)], (0.0, 0.3))
-    with pytest.raises(ValueError, match="realization.seed"):
-        gather([(0.5, 0.05, 0, 12345, other)], (0.0, 0.3))
-    with pytest.raises(ValueError, match="before the analysis window"):
-        gather([(0.5, 0.05, 0, None, other)], (0.0, 2.0))
+    resolved = yaml.safe_load((runs / "L250_H0" / "r0" / "scene.resolved.yaml").read_text())
+    with xr.open_dataset(runs / "L250_H0" / "r0" / "run.nc") as own:
+        expected = own.attrs["config_sha256"]
+    assert resolved["parameters"]["apron.length"] == 0.25
+    with pytest.raises(InputError, match="not the run the study expects"):
+        gather([(0, other, expected)], (0.0, 0.3))
+    with pytest.raises(InputError, match="before the analysis window"):
+        gather([(0, other, None)], (0.0, 2.0))
+    # the run it claims to be passes, with its case read from the run itself
+    ds = gather([(0, runs / "L250_H0" / "r0" / "run.nc", expected)], (0.0, 0.3))
+    assert list(ds.apron_length.values) == [0.25] and list(ds.barrier_height.values) == [0]
 
 
 TINY_LADDER = """

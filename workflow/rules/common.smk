@@ -1,31 +1,102 @@
+# Parsing the workflow imports only Snakemake, pandas and the standard library: the
+# solver is installed into the jobs' environment, not needed here (a dry run, a lint or
+# a cluster head node works without it).
 import os
 import zlib
+from pathlib import Path
 
 import pandas as pd
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from solver.refinement import case_lengths_mm, case_name
-from solver.scene import MATERIALS_FILE, resolve_path
-
 validate(config, "../schemas/config.schema.yaml")
 
-GRID = pd.read_csv(config["grid"], sep="\t", dtype=int)
+
+def check_times(cfg):
+    """The config's times against each other (the schema checks each alone)."""
+    t_end = cfg["t_end"]
+    t0, t1 = cfg["analysis_window"]
+    if not t0 < t1 <= t_end:
+        raise WorkflowError(f"analysis_window: [{t0}, {t1}] must be increasing and end by "
+                            f"t_end = {t_end} s")
+    if cfg["output_interval"] > t_end:
+        raise WorkflowError(f"output_interval: {cfg['output_interval']} s is longer than "
+                            f"t_end = {t_end} s")
+    for key in ("profile_time", "snapshot_times", "instants", "figure_of_merit_instant"):
+        values = cfg[key] if isinstance(cfg[key], list) else [cfg[key]]
+        late = [v for v in values if v is not None and v > t_end]
+        if late:
+            raise WorkflowError(f"{key}: {late} s lies after t_end = {t_end} s")
+
+
+check_times(config)
+
+
+def case_name(L_mm, H_mm):
+    """The one definition of a case's name: L<apron length mm>_H<barrier height mm>, a
+    decimal millimetre written with 'p' (H37p5), so that paths hold no dots. Only file
+    names use it: every number downstream is read from the run's own scene (metres)."""
+
+    def text(v):
+        return f"{round(float(v), 3):g}".replace(".", "p")
+
+    return f"L{text(L_mm)}_H{text(H_mm)}"
+
+
+def case_lengths_mm(name):
+    """The (apron length, barrier height) in mm of a case name (case_name's inverse)."""
+    L, H = name[1:].split("_H")
+    return float(L.replace("p", ".")), float(H.replace("p", "."))
+
+
+def read_grid(path):
+    """The study grid: one row per case, integer millimetres; a bad row is named."""
+    try:
+        grid = pd.read_csv(path, sep="\t", dtype=str)
+    except (OSError, pd.errors.ParserError) as exc:
+        raise WorkflowError(f"grid {path}: cannot be read ({exc})") from None
+    want = ["apron_length_mm", "barrier_height_mm"]
+    if list(grid.columns) != want:
+        raise WorkflowError(f"grid {path}: the columns must be {want} (tab-separated), got "
+                            f"{list(grid.columns)}")
+    if grid.empty:
+        raise WorkflowError(f"grid {path}: no cases")
+    for k, row in grid.iterrows():
+        for col in want:
+            text = row[col]
+            if not isinstance(text, str) or not text.strip().isdigit():
+                raise WorkflowError(f"grid {path}, row {k + 2}: {col} = {text!r} is not a "
+                                    "whole number of millimetres")
+    return grid.astype(int)
+
+
+GRID = read_grid(config["grid"])
 validate(GRID, "../schemas/grid.schema.yaml")
 if GRID.duplicated().any():
-    raise ValueError(f"{config['grid']}: duplicated cases")
+    raise WorkflowError(f"grid {config['grid']}: duplicated cases")
 
-# case names keep millimetres as integers: no float noise in file names (refined cases
-# between grid points may need a decimal: H37p5)
 CASES = {case_name(r.apron_length_mm, r.barrier_height_mm): r for r in GRID.itertuples()}
 # every case runs as K realizations (seeded initial perturbations); the run list
 REALIZATIONS = list(range(config["realizations"]))
 RUNS = [(case, r) for case in CASES for r in REALIZATIONS]
 
 
-# the files every run reads, as the solver finds them: editing either reruns the cases
-SCENE_INPUTS = {"scene": os.path.relpath(resolve_path(config["scene"])),
-                "materials": os.path.relpath(MATERIALS_FILE)}
+
+
+def scene_inputs():
+    """The study's own scene and material files where it has them (params/ of the
+    working directory, as the solver looks them up): editing either reruns the cases.
+    The packaged defaults belong to the installed version, which the runs record."""
+    scene = config["scene"]
+    path = Path(scene) if scene.endswith((".yaml", ".yml")) else Path(
+        "params", "scenes", f"{scene}.yaml")
+    files = {"scene": str(path)} if path.is_file() else {}
+    if Path("params/materials.yaml").is_file():
+        files["materials"] = "params/materials.yaml"
+    return files
+
+
+SCENE_INPUTS = scene_inputs()
 
 wildcard_constraints:
     case=r"L\d+(p\d+)?_H\d+(p\d+)?",
@@ -42,10 +113,14 @@ def realization_seed(case, realization):
     return zlib.crc32(f"{case}/r{realization}".encode()) & 0x7FFFFFFF
 
 
-def case_overrides(wildcards):
+def run_overrides(case, realization):
     """--set arguments of one run (lengths in metres, the realization's seed)."""
-    return grid_sets(*case_lengths_mm(wildcards.case)) + [
-        f"realization.seed={realization_seed(wildcards.case, wildcards.realization)}"]
+    return grid_sets(*case_lengths_mm(case)) + [
+        f"realization.seed={realization_seed(case, realization)}"]
+
+
+def case_overrides(wildcards):
+    return run_overrides(wildcards.case, wildcards.realization)
 
 
 def case_threads(wildcards):
@@ -74,13 +149,9 @@ def run_files():
 
 
 def gathered_runs(runs=None):
-    """(apron length m, barrier height m, realization, seed) of every run (default: the
-    grid's), in run_files() order."""
-    out = []
-    for case, r in runs or RUNS:
-        L_mm, H_mm = case_lengths_mm(case)
-        out.append((L_mm / 1000, H_mm / 1000, r, realization_seed(case, r)))
-    return out
+    """What gather checks each run against: (realization, the run's --set arguments) of
+    every run (default: the grid's), in run_files() order."""
+    return [(r, run_overrides(case, r)) for case, r in runs or RUNS]
 
 
 def apron_lengths_mm():

@@ -10,6 +10,7 @@ rule ladder_run:
         dp=lambda w: int(w.dp_um) / 1e6,
         t_end=config["t_end"],
         overrides=ladder_sets,
+        numba_cache=config["numba_cache_dir"],
     # one thread a run, two runs at a time on 2 cores: the paper profile's mode (its
     # 5 mm level is then the paper's per-case time)
     threads: 1
@@ -38,6 +39,7 @@ rule knob_run:
         t_end=config["t_end"],
         overrides=lambda w: case_sets(w)
         + [f"physics.cfl={int(w.cfl) / 100}", f"physics.coefsound={w.cs}"],
+        numba_cache=config["numba_cache_dir"],
     threads: 1
     resources:
         mem_mb=1000,

@@ -2,11 +2,15 @@ rule gather:
     """All runs -> the study database and the run catalogue."""
     input:
         runs=run_files(),
+        checked="results/runs/manifest.tsv",
     output:
         study="results/study.nc",
         catalogue="results/catalogue.csv",
     params:
         runs=gathered_runs(),
+        scene=config["scene"],
+        dp=config["dp"],
+        t_end=config["t_end"],
         window=config["analysis_window"],
         instants=config["instants"],
         confidence=config["confidence"],

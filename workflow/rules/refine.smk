@@ -4,7 +4,7 @@
 
 
 checkpoint refine_grid:
-    """The added cases (solver/refinement.py), from the base study's ensemble means."""
+    """The added cases (solver/analysis/refinement.py), from the base study's ensemble means."""
     input:
         study="results/study.nc",
     output:
@@ -34,6 +34,9 @@ rule refine_gather:
         catalogue="results/refine/catalogue.csv",
     params:
         runs=lambda w: gathered_runs(refined_run_list(w)),
+        scene=config["scene"],
+        dp=config["dp"],
+        t_end=config["t_end"],
         window=config["analysis_window"],
         instants=config["instants"],
         confidence=config["confidence"],

@@ -1,3 +1,28 @@
+rule check_runs:
+    """Every run of the study validated without computing it (scene, geometry, memory):
+    a bad grid row or extra_set fails here in seconds, naming the case. It runs first
+    (priority); the runs do not wait for it (a changed grid would rerun them all), and
+    each run refuses bad input itself before computing."""
+    input:
+        **SCENE_INPUTS,
+    output:
+        "results/runs/manifest.tsv",
+    params:
+        scene=config["scene"],
+        dp=config["dp"],
+        t_end=config["t_end"],
+        runs=[(case, r, run_overrides(case, r)) for case, r in RUNS],
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/check_runs.log",
+    benchmark:
+        "results/benchmarks/check_runs.tsv"
+    priority: 100
+    script:
+        "../scripts/check_runs.py"
+
+
 rule simulate:
     """One SPH run of the study scene: one realization of one (apron length, barrier
     height)."""
@@ -11,6 +36,7 @@ rule simulate:
         dp=config["dp"],
         t_end=config["t_end"],
         overrides=case_overrides,
+        numba_cache=config["numba_cache_dir"],
     threads: case_threads
     resources:
         mem_mb=config["resources"]["mem_mb"],

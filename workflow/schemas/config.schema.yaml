@@ -40,6 +40,7 @@ properties:
     items: {type: number, minimum: 0}
     minItems: 1
   threads_per_case: {type: integer, minimum: 1}
+  numba_cache_dir: {type: string, default: .snakemake/numba_cache}
   fill_last_round: {type: boolean}
   extra_set:
     type: array

@@ -1,7 +1,6 @@
 """Snakemake script: resolution ladder + knobs -> tables, convergence.nc and a figure."""
 
 import json
-import sys
 
 import matplotlib
 
@@ -10,15 +9,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from solver.convergence import (  # noqa: E402
+from solver.analysis.convergence import (  # noqa: E402
     budget_table,
     gci_table,
     ladder_summary,
     ladder_table,
 )
+from solver.run import configure_job  # noqa: E402
 
 sm = snakemake  # noqa: F821
-sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
+configure_job(sm.log[0])
 runs = [(c, d / 1e6, r, p) for (c, d, r), p in zip(sm.params.ladder, sm.input.ladder,
                                                    strict=True)]
 table = ladder_table(runs, sm.params.profile_time, sm.params.scour_reach)

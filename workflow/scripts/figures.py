@@ -2,14 +2,22 @@
 of the figure of merit and the close-up of the scour hole), PNG and PDF."""
 
 import json
-import sys
 from pathlib import Path
 
-from solver.database import open_study
-from solver.plots import fig5_6, fig7, fig8, fig9, scour_history, scour_hole_closeup, scour_map
+from solver.analysis.database import open_study
+from solver.analysis.plots import (
+    fig5_6,
+    fig7,
+    fig8,
+    fig9,
+    scour_history,
+    scour_hole_closeup,
+    scour_map,
+)
+from solver.run import configure_job
 
 sm = snakemake  # noqa: F821
-sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
+configure_job(sm.log[0])
 best = json.loads(Path(sm.input.optimum).read_text())
 fom = (sm.params.figure_of_merit, sm.params.instant)
 with open_study(sm.input.study) as ds:

@@ -2,18 +2,18 @@
 ensemble interval where the resolution ladder exists."""
 
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from solver.convergence import coarse_uncertainty, spread_uncertainty
-from solver.database import open_study
-from solver.plots import fig8, fig9
+from solver.analysis.convergence import coarse_uncertainty, spread_uncertainty
+from solver.analysis.database import open_study
+from solver.analysis.plots import fig8, fig9
+from solver.run import configure_job
 
 sm = snakemake  # noqa: F821
-sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
+configure_job(sm.log[0])
 best = json.loads(Path(sm.input.optimum).read_text())
 gci = pd.read_csv(sm.input.gci)
 with open_study(sm.input.study) as ds:

@@ -1,15 +1,18 @@
-"""Snakemake script: all runs -> results/study.nc and results/catalogue.csv."""
+"""Snakemake script: all runs -> results/study.nc and results/catalogue.csv. Each
+run.nc is checked against the configuration the study asks of it."""
 
-import sys
+import logging
 
-from solver.output import write_atomic
-from solver.study import catalogue, gather
+from solver.analysis.study import catalogue, gather, write_study
+from solver.run import configure_job
+from solver.scene import load_scene
 
 sm = snakemake  # noqa: F821
-sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
-runs = [(*run, path) for run, path in zip(sm.params.runs, sm.input.runs, strict=True)]
-ds = gather(runs, sm.params.window, dict(sm.params.config), sm.params.instants,
-            sm.params.confidence)
-write_atomic(ds, sm.output.study)
+configure_job(sm.log[0])
+p = sm.params
+runs = [(r, path, load_scene(p.scene, overrides, dp=p.dp, t_end=p.t_end).sha256)
+        for (r, overrides), path in zip(p.runs, sm.input.runs, strict=True)]
+ds = gather(runs, p.window, dict(p.config), p.instants, p.confidence)
+write_study(ds, sm.output.study)
 catalogue(runs).to_csv(sm.output.catalogue, index=False)
-print(f"gathered {len(runs)} runs", file=log)
+logging.info("gathered %d runs", len(runs))

@@ -1,14 +1,15 @@
 """Snakemake script: results/study.nc -> results/refine/cases.tsv (the added cases)."""
 
-import sys
+import logging
 
 import pandas as pd
 
-from solver.database import case_table, open_study
-from solver.refinement import refinement_cases
+from solver.analysis.database import case_table, open_study
+from solver.analysis.refinement import refinement_cases
+from solver.run import configure_job
 
 sm = snakemake  # noqa: F821
-sys.stderr = log = open(sm.log[0], "w")  # noqa: SIM115  (open for a traceback at exit)
+configure_job(sm.log[0])
 p = sm.params
 with open_study(sm.input.study) as ds:
     table = case_table(ds, p.figure_of_merit, p.instant)
@@ -16,4 +17,4 @@ grid = {(float(L), float(H)) for L, H in p.grid}
 added = refinement_cases(table, grid, p.dp, p.max_height_mm)
 pd.DataFrame(added, columns=["apron_length_mm", "barrier_height_mm"]).to_csv(
     sm.output[0], sep="\t", index=False)
-print(f"added {len(added)} cases: {added}", file=log)
+logging.info("%s", f"added {len(added)} cases: {added}")

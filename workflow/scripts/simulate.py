@@ -1,15 +1,13 @@
-"""Snakemake script: one study case -> results/runs/<case>/run.nc."""
+"""Snakemake script: one study run -> results/runs/<case>/r<k>/run.nc."""
 
-import sys
+import os
 from pathlib import Path
 
-import numba
-
-from solver.cli import execute_run
-
 sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")  # noqa: SIM115  (kept open for a traceback at exit)
-numba.set_num_threads(sm.threads)  # Snakemake sets no NUMBA_NUM_THREADS
+os.environ.setdefault("NUMBA_CACHE_DIR", sm.params.numba_cache)  # before numba loads
+
+from solver.run import configure_job, execute  # noqa: E402
+
+configure_job(sm.log[0], sm.threads)
 p = sm.params
-execute_run(p.scene, Path(sm.output.run).parent, p.overrides, dp=p.dp, t_end=p.t_end,
-            progress=True)
+execute(p.scene, Path(sm.output.run).parent, p.overrides, dp=p.dp, t_end=p.t_end)

@@ -10,7 +10,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from .database import case_label, case_table  # noqa: E402
+from ..output import run_parameters  # noqa: E402
+from .database import barrier_label, case_label, case_table  # noqa: E402
 
 WATER = "#3a7bd5"
 BED = "#a0522d"
@@ -66,10 +67,6 @@ def barrier_colours(heights):
     return colours
 
 
-def _barrier_label(H):
-    return f"H = {H * 1000:.0f} mm" if H > 0 else "no barrier"
-
-
 def _ensemble_note(ds):
     k = ds.sizes.get("realization", 1)
     return (f"K = {k} realizations per case" if k > 1
@@ -78,11 +75,12 @@ def _ensemble_note(ds):
 
 def _structures(ax, ds, L, H):
     """Rigid floor up to the apron end and the barrier, drawn as grey blocks."""
-    floor = float(ds.attrs["floor.level"])
-    end = float(ds.attrs["dam.x"]) + L
+    params = run_parameters(ds)
+    floor = float(params["floor.level"])
+    end = float(params["dam.x"]) + L
     ax.fill_between([0, end], 0, floor, color=RIGID, lw=0, label="apron / barrier", zorder=3)
     if H > 0:
-        b = float(ds.attrs["barrier.length"])
+        b = float(params["barrier.length"])
         ax.fill_between([end - b, end], floor, floor + H, color=RIGID, lw=0, zorder=3)
     return floor, end
 
@@ -145,15 +143,15 @@ def fig7(ds, t, out):
     (ensemble mean, band: range over realizations)."""
     Ls = ds.apron_length.values
     colours = barrier_colours(ds.barrier_height.values)
-    floor = float(ds.attrs["floor.level"])
+    floor = float(run_parameters(ds)["floor.level"])
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(len(Ls), 1, figsize=(WIDTH, 1.6 * len(Ls) + 0.5),
                                  squeeze=False, sharey=True)
         for ax, L in zip(axes[:, 0], Ls, strict=True):
-            end = float(ds.attrs["dam.x"]) + L
+            end = float(run_parameters(ds)["dam.x"]) + L
             for H in ds.barrier_height.values:
                 prof = _near(ds.sel(apron_length=L, barrier_height=H), t).bed_elevation
-                _band(ax, ds.x, prof, colours[float(H)], _barrier_label(H))
+                _band(ax, ds.x, prof, colours[float(H)], barrier_label(H))
             ax.axhline(floor, color="k", ls="--", lw=0.7, label="initial bed")
             ax.axvline(end, color=RIGID, lw=0.8, ls=":", label="apron end")
             ax.set_xlim(end - 0.2, float(ds.x.max()))
@@ -172,20 +170,20 @@ def scour_hole_closeup(ds, t, out, upstream=0.2, downstream=0.8):
     the apron end, apron and barrier drawn, one panel per L, one line per barrier state."""
     Ls = ds.apron_length.values
     colours = barrier_colours(ds.barrier_height.values)
-    floor = float(ds.attrs["floor.level"])
+    floor = float(run_parameters(ds)["floor.level"])
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(1, len(Ls), figsize=(WIDTH, 2.6), squeeze=False,
                                  sharey=True)
         for ax, L in zip(axes[0], Ls, strict=True):
-            end = float(ds.attrs["dam.x"]) + L
-            b = float(ds.attrs["barrier.length"])
+            end = float(run_parameters(ds)["dam.x"]) + L
+            b = float(run_parameters(ds)["barrier.length"])
             ax.fill_between([end - upstream, end], 0, floor, color=RIGID, lw=0)
             for H in ds.barrier_height.values:
                 if H > 0:
                     ax.plot([end - b, end - b, end, end], [floor, floor + H, floor + H, floor],
                             color=colours[float(H)], lw=0.8)
                 prof = _near(ds.sel(apron_length=L, barrier_height=H), t).bed_elevation
-                _band(ax, ds.x, prof, colours[float(H)], _barrier_label(H))
+                _band(ax, ds.x, prof, colours[float(H)], barrier_label(H))
             ax.axhline(floor, color="k", ls="--", lw=0.6)
             ax.set_xlim(end - upstream, end + downstream)
             ax.set_ylim(floor - 0.1, floor + 0.12)
@@ -210,7 +208,7 @@ def scour_history(ds, out):
         for ax, L in zip(axes[0], Ls, strict=True):
             for H in ds.barrier_height.values:
                 hist = ds.max_scour_depth_history.sel(apron_length=L, barrier_height=H)
-                _band(ax, ds.time, hist * 1000, colours[float(H)], _barrier_label(H))
+                _band(ax, ds.time, hist * 1000, colours[float(H)], barrier_label(H))
             ax.set_title(f"L = {L:.2f} m")
             ax.set_xlabel("t [s]")
             ax.grid(alpha=0.3)
@@ -252,7 +250,7 @@ def _scour_lines(ds, out, along, over, best, name, instant):
             err = np.vstack([y - group["ci_low"] * scale, group["ci_high"] * scale - y])
             style = ({"color": f"C{k}", "marker": markers[value]} if over == "apron_length"
                      else {"color": colours[float(value)], "marker": "o"})
-            label = f"L = {value:.2f} m" if over == "apron_length" else _barrier_label(value)
+            label = f"L = {value:.2f} m" if over == "apron_length" else barrier_label(value)
             ax.errorbar(x, y, yerr=np.where(np.isfinite(err), err, 0.0), capsize=2, ms=4,
                         lw=1.0, label=label, **style)
         if "max_scour_depth_uncertainty" in ds and name == "max_scour_depth":

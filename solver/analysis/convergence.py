@@ -15,7 +15,14 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..output import run_parameters
 from .ensemble import t_half
+
+
+def apron_end(run) -> float:
+    """x of the apron's downstream end (m), from the run's resolved scene."""
+    params = run_parameters(run)
+    return float(params["dam.x"] + params["apron.length"])
 
 
 def observed_order(h, f, formal_order=None):
@@ -112,7 +119,7 @@ def ladder_table(runs, profile_time, scour_reach=None):
                          "max_scour_x": float(ds["max_scour_x"][k]),
                          "eroded_area": float(ds["eroded_area"].sel(time=profile_time,
                                                                     method="nearest")),
-                         "apron_end": float(ds.attrs["dam.x"] + ds.attrs["apron.length"])})
+                         "apron_end": apron_end(ds)})
     table = pd.DataFrame(rows).sort_values(["case", "dp", "realization"]).reset_index(
         drop=True)
     l2, l2_zone = [], []

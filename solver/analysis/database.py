@@ -14,6 +14,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..errors import InputError
+from ..scene import suggest
 from .ensemble import case_samples, indistinguishable, probability_least, t_interval
 
 ALIASES = {"L": "apron_length", "H": "barrier_height", "t": "time", "time": "time",
@@ -25,23 +27,46 @@ def open_study(path) -> xr.Dataset:
     return xr.open_dataset(path)
 
 
+EXACT = ("apron_length", "barrier_height", "realization")
+UNITS = {"apron_length": "m", "barrier_height": "m", "time": "s", "x": "m", "instant": "s",
+         "realization": ""}
+
+
 def _indexers(ds, where):
     out = {}
+    usable = [k for k, d in ALIASES.items() if d in ds.dims]
     for key, value in where.items():
         if value is None:
             continue
         dim = ALIASES.get(key)
         if dim is None or dim not in ds.dims:
-            raise KeyError(f"unknown selector '{key}' (use L, H, r, time, instant or x)")
+            raise InputError(key, f"unknown selector (this dataset has {', '.join(usable)})"
+                                  + suggest(key, usable))
         out[dim] = value
     return out
 
 
+def _exact_value(ds, dim, value, key):
+    """The coordinate value of `dim` equal to `value` within round-off, or a clear error
+    listing the values there are (and the metres of a value given in millimetres)."""
+    have = ds[dim].values
+    close = np.isclose(have, value, rtol=1e-9, atol=1e-12)
+    if close.any():
+        return have[np.argmax(close)]
+    listed = ", ".join(f"{v:g}" for v in have)
+    hint = ""
+    if UNITS[dim] == "m" and np.isclose(have, value / 1000).any():
+        hint = f"; lengths are in metres: did you mean {value / 1000:g}?"
+    raise InputError(key, f"{value:g} {UNITS[dim]} is not in the study (it has {listed})"
+                          + hint)
+
+
 def select(ds, **where):
-    """Select by L / H / time / x; exact for L and H, nearest for time and x."""
+    """Select by L / H / r / time / x / instant; L, H and r must be values of the study
+    (within round-off), time, x and instant take the nearest."""
     idx = _indexers(ds, where)
-    exact = {k: v for k, v in idx.items()
-             if k in ("apron_length", "barrier_height", "realization")}
+    keys = {ALIASES[k]: k for k in where if k in ALIASES}
+    exact = {d: _exact_value(ds, d, v, keys[d]) for d, v in idx.items() if d in EXACT}
     near = {k: v for k, v in idx.items() if k not in exact}
     out = ds.sel(exact) if exact else ds
     return out.sel(near, method="nearest") if near else out
@@ -51,11 +76,11 @@ def figure_of_merit(ds, name="max_scour_depth", instant=None) -> xr.DataArray:
     """One figure of merit per case and realization (apron_length, barrier_height,
     realization); `instant` (s) picks the instant of the *_at_instant ones."""
     if name not in ds:
-        raise KeyError(f"unknown figure of merit '{name}'")
+        raise InputError("figure_of_merit", f"unknown: '{name}'" + suggest(name, ds.data_vars))
     values = ds[name]
     if "instant" in values.dims:
         if instant is None:
-            raise KeyError(f"figure of merit '{name}' needs an instant")
+            raise InputError("figure_of_merit_instant", f"'{name}' needs an instant")
         values = values.sel(instant=instant, method="nearest")
     if "realization" not in values.dims:  # a database of single runs
         values = values.expand_dims(realization=[0], axis=-1)
@@ -146,8 +171,13 @@ def _finite(v):
     return v if np.isfinite(v) else None
 
 
+def barrier_label(H):
+    """A barrier state (H in m) as the figures and reports write it."""
+    return f"H = {H * 1000:.3g} mm" if H > 0 else "no barrier"
+
+
 def case_label(L, H):
-    return f"L = {L:.2f} m, " + (f"H = {H * 1000:.0f} mm" if H > 0 else "no barrier")
+    return f"L = {L:.2f} m, {barrier_label(H)}"
 
 
 def optimum_statement(best) -> str:
@@ -171,9 +201,12 @@ def parse_where(text: str) -> dict:
         return out
     for item in text.split(","):
         key, sep, value = item.partition("=")
-        if not sep:
-            raise ValueError(f"--where: expected key=value, got '{item}'")
-        out[key.strip()] = float(value)
+        if not sep or not key.strip():
+            raise InputError("--where", f"expected key=value, got '{item}'")
+        try:
+            out[key.strip()] = float(value)
+        except ValueError:
+            raise InputError("--where", f"{key.strip()}: '{value}' is not a number") from None
     return out
 
 
@@ -181,8 +214,9 @@ def query_table(ds, where=None, var=None) -> pd.DataFrame:
     """The selection as a flat table (one column per variable)."""
     sel = select(ds, **(where or {}))
     if var is not None:
-        if var not in sel:
-            raise KeyError(f"unknown variable '{var}'")
+        if var not in sel.data_vars:
+            raise InputError("--var", f"unknown variable '{var}'" + suggest(
+                var, sel.data_vars))
         sel = sel[[var]]
     if not sel.dims:  # a single value: one row with its coordinates
         row = {c: sel[c].item() for c in sel.coords}

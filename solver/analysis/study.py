@@ -4,14 +4,16 @@ run catalogue (CSV), with CF attributes and provenance."""
 import datetime
 import hashlib
 import json
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
-from . import __version__
+from .. import __version__
+from ..errors import InputError
+from ..output import TIME_ATTRS, VARIABLES, X_ATTRS, git_commit, run_parameters
 from .ensemble import add_statistics
-from .output import VARIABLES, git_commit
 
 PROFILE_VARS = ("bed_elevation", "scour_depth", "free_surface_elevation")
 SERIES_VARS = ("max_scour_depth", "max_scour_x", "eroded_area", "deposited_area",
@@ -20,14 +22,6 @@ SERIES_VARS = ("max_scour_depth", "max_scour_x", "eroded_area", "deposited_area"
                "front_position", "water_mass", "sediment_mass", "max_density_error",
                "max_density_error_water", "density_error_water_p999", "kinetic_energy",
                "n_suspended", "deep_bed_displacement")
-GEOMETRY_ATTRS = ("dam.x", "floor.level", "barrier.length", "tank.length", "column.height",
-                  "bed.smoothing_length", "bed.scour_reach", "realization.amplitude")
-# the sediment model the database was computed with (its answer depends on it)
-MODEL_ATTRS = ("sediment.material", "sediment.unyielded", "sediment.mu0_factor",
-               "sediment.released_mu0_factor", "sediment.yield_criterion",
-               "sediment.friction_angle_deg", "sediment.critical_shields",
-               "sediment.shear_height", "sediment.surface_smoothing",
-               "sediment.rest_speed", "sediment.hold_ratio")
 RUN_ATTRS = ("dp", "n_particles", "n_steps", "wall_time_s", "c0", "max_mach")
 # the figures of merit of one run (docs/uncertainty.md); ensemble statistics of each
 FIGURES_OF_MERIT = ("max_scour_depth", "max_scour_time", "max_scour_location",
@@ -35,18 +29,41 @@ FIGURES_OF_MERIT = ("max_scour_depth", "max_scour_time", "max_scour_location",
                     "max_scour_depth_particle_top_max")
 
 
-def check_identity(run, path, apron_length, barrier_height, seed, window):
-    """A run.nc must be the case, realization and duration it stands for."""
-    a = run.attrs
-    for key, want in (("apron.length", apron_length), ("barrier.height", barrier_height)):
-        if key in a and not np.isclose(float(a[key]), want):
-            raise ValueError(f"{path}: {key} = {a[key]} but the study expects {want}")
-    if seed is not None and int(a.get("realization.seed", -1)) != int(seed):
-        raise ValueError(f"{path}: realization.seed = {a.get('realization.seed')} but the "
-                         f"study expects {seed}")
-    if float(run.time[-1]) < window[1] - 1e-9:
-        raise ValueError(f"{path}: ends at t = {float(run.time[-1]):g} s, before the "
-                         f"analysis window's end {window[1]:g} s")
+# the scene parameters that name a case of the study (SI units: metres)
+APRON_LENGTH, BARRIER_HEIGHT = "apron.length", "barrier.height"
+
+
+def case_of(run) -> tuple[float, float]:
+    """(apron length, barrier height) in m of a run, from its own resolved scene."""
+    params = run_parameters(run)
+    return float(params[APRON_LENGTH]), float(params.get(BARRIER_HEIGHT, 0.0))
+
+
+def open_run(path) -> xr.Dataset:
+    """A run.nc, loaded; a file that cannot be read (truncated by a killed writer or a
+    full disk) is removed so that the workflow runs that case again, and reported."""
+    try:
+        with xr.open_dataset(path) as run:
+            return run.load()
+    except (OSError, ValueError, RuntimeError) as exc:
+        Path(path).unlink(missing_ok=True)
+        raise InputError(str(path), f"unreadable run ({exc.__class__.__name__}); removed, "
+                                    "run the workflow again to recompute it") from None
+
+
+def check_identity(run, path, expected_sha256=None, window=None):
+    """A run.nc must be the run the study asked for: the same resolved scene (its
+    config_sha256 covers the case, the seed, dp and t_end) and long enough."""
+    if "scene_yaml" not in run.attrs:
+        raise InputError(str(path), "not a run.nc of this solver (no scene_yaml attribute)")
+    if expected_sha256 is not None and run.attrs.get("config_sha256") != expected_sha256:
+        L, H = case_of(run)
+        raise InputError(str(path), f"is not the run the study expects (it holds L = {L:g} "
+                                    f"m, H = {H:g} m, t_end = {run.attrs.get('t_end')} s, "
+                                    "another configuration); remove it and rerun")
+    if window is not None and float(run.time[-1]) < window[1] - 1e-9:
+        raise InputError(str(path), f"ends at t = {float(run.time[-1]):g} s, before the "
+                                    f"analysis window's end {window[1]:g} s")
 
 
 def case_dataset(run: xr.Dataset, apron_length, barrier_height, window, instants=(),
@@ -73,7 +90,7 @@ def case_dataset(run: xr.Dataset, apron_length, barrier_height, window, instants
         ds = ds.assign_coords(instant=("instant", np.asarray(instants, dtype=float)))
     for name in RUN_ATTRS:
         ds[name] = float(run.attrs.get(name, np.nan))
-    ds["seed"] = int(run.attrs.get("realization.seed", -1))
+    ds["seed"] = int(run_parameters(run).get("realization.seed", -1))
     return ds.expand_dims(apron_length=[float(apron_length)],
                           barrier_height=[float(barrier_height)],
                           realization=[int(realization)])
@@ -104,24 +121,31 @@ ATTRS = {
 }
 
 
-def gather(cases, window, config=None, instants=(), confidence=0.95) -> xr.Dataset:
-    """cases: iterable of (apron_length, barrier_height, realization, seed, path)."""
-    parts = []
-    geometry = {}
-    for L, H, r, seed, path in cases:
-        with xr.open_dataset(path) as run:
-            check_identity(run, path, L, H, seed, window)
-            parts.append(case_dataset(run.load(), L, H, window, instants, r))
-            geometry = {k: run.attrs[k] for k in GEOMETRY_ATTRS + MODEL_ATTRS
-                        if k in run.attrs}
+def gather(runs, window, config=None, instants=(), confidence=0.95) -> xr.Dataset:
+    """runs: iterable of (realization, path, expected config_sha256 or None). The case
+    of each run is read from the run itself."""
+    parts, scenes = [], {}
+    for r, path, sha in runs:
+        run = open_run(path)
+        check_identity(run, path, sha, window)
+        L, H = case_of(run)
+        parts.append(case_dataset(run, L, H, window, instants, r))
+        scenes[(L, H, r)] = run.attrs["scene_yaml"]
+    if not parts:
+        raise InputError("grid", "the study has no runs to gather")
+    if len(scenes) < len(parts):
+        raise InputError("grid", "two runs are the same case and realization")
     ds = xr.combine_by_coords(parts, combine_attrs="drop")
     ds = add_statistics(ds, [f for f in FIGURES_OF_MERIT if f in ds], confidence)
     for name in ds.variables:
         units, long_name = ATTRS.get(name) or VARIABLES.get(name, (None, None))
         if units is not None:
             ds[name].attrs.update(units=units, long_name=long_name)
-    ds["time"].attrs.update(units="s", long_name="physical time", standard_name="time")
-    ds["x"].attrs.update(units="m", long_name="distance from the upstream wall")
+    ds["time"].attrs.update(TIME_ATTRS)
+    ds["x"].attrs.update(X_ATTRS)
+    for name in ("apron_length", "barrier_height", "realization", "instant"):
+        if name in ds.coords:
+            ds[name].attrs.pop("_FillValue", None)
     text = json.dumps(config or {}, sort_keys=True, default=str)
     ds.attrs = {
         "Conventions": "CF-1.8",
@@ -132,21 +156,31 @@ def gather(cases, window, config=None, instants=(), confidence=0.95) -> xr.Datas
         "confidence_level": confidence,
         "history": f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')} "
                    f"gathered {len(parts)} runs",
-        **geometry,
+        # the scene of one run: the geometry and model every run shares (the case's L,
+        # H and seed differ between runs and are the coordinates here)
+        "scene_yaml": next(iter(scenes.values())),
     }
     return ds
 
 
-def catalogue(cases) -> pd.DataFrame:
+def write_study(ds, path):
+    """study.nc with the package's netCDF encoding (compressed, CF coordinates)."""
+    from ..output import write_atomic
+
+    write_atomic(ds, path)
+
+
+def catalogue(runs) -> pd.DataFrame:
     """One row per run: parameters, cost, status and result."""
     rows = []
-    for L, H, r, seed, path in cases:
+    for r, path, _ in runs:
         with xr.open_dataset(path) as run:
             a = run.attrs
+            L, H = case_of(run)
             hist = run["max_scour_depth"].values
             rows.append({
-                "apron_length": float(L), "barrier_height": float(H), "realization": int(r),
-                "seed": int(seed),
+                "apron_length": L, "barrier_height": H, "realization": int(r),
+                "seed": int(run_parameters(run).get("realization.seed", -1)),
                 "dp": a.get("dp"), "particles": a.get("n_particles"),
                 "steps": a.get("n_steps"), "wall_time_s": a.get("wall_time_s"),
                 "status": "ok" if np.all(np.isfinite(hist)) else "nan",
