@@ -62,10 +62,11 @@ VARIABLES = {
 }
 
 
-# Simulated time has no calendar date: CF's time units need a reference ("seconds
-# since"), so time is a plain coordinate in seconds with axis T (docs/datasets.md).
+# Simulated time has no calendar date, while CF's time units name one ("seconds since
+# <epoch>"): time is elapsed seconds, the one documented exception to CF-1.8
+# (docs/datasets.md); a made-up epoch would make every reader decode dates.
 TIME_ATTRS = {"units": "s", "long_name": "simulated time from the start of the run",
-              "axis": "T"}
+              "standard_name": "time", "axis": "T"}
 X_ATTRS = {"units": "m", "long_name": "distance from the upstream wall", "axis": "X"}
 # cumulative counts stored as integers
 COUNTERS = ("n_suspended", "n_held", "n_releases", "n_holds", "step_count", "n_outside")

@@ -7,10 +7,14 @@ before the computation is checked first, so bad input costs nothing and leaves n
 a run that fails or is interrupted leaves no file that looks complete.
 """
 
+import _thread
 import logging
 import os
 import shutil
+import signal
 import tempfile
+import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -78,8 +82,11 @@ def check_output_dir(out) -> Path:
         parent = parent.parent
     if not parent.is_dir():
         raise InputError("--out", f"{parent} is not a folder")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise InputError("--out", f"{parent} is not writable")
+    try:  # os.access says yes to root everywhere: try it (and /proc refuses even root)
+        with tempfile.TemporaryFile(dir=parent):
+            pass
+    except OSError as exc:
+        raise InputError("--out", f"{parent} is not writable ({exc.strerror})") from None
     return out
 
 
@@ -132,7 +139,10 @@ def execute(scene_name, out, overrides=(), dp=None, t_end=None, progress=False,
 
 def configure_job(log_path, threads=None):
     """A workflow job: log records (warnings included) go to the rule's log file, and
-    the rule's threads to Numba (Snakemake sets no NUMBA_NUM_THREADS)."""
+    the rule's threads to Numba (Snakemake sets no NUMBA_NUM_THREADS). A job stops as
+    if interrupted (cleaning up after itself) on SIGTERM and when the Snakemake process
+    that started it is gone (killed), instead of writing on into results/ as an
+    orphan."""
     import numba
 
     logging.basicConfig(filename=log_path, filemode="w", level=logging.INFO,
@@ -140,6 +150,20 @@ def configure_job(log_path, threads=None):
     logging.captureWarnings(True)
     if threads is not None:
         numba.set_num_threads(threads)
+    signal.signal(signal.SIGTERM, _interrupt)
+    parent = os.getppid()
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        log.error("the workflow process %d is gone: stopping", parent)
+        _thread.interrupt_main()
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt(f"signal {signum}")
 
 
 def check(scene_name, overrides=(), dp=None, t_end=None) -> str:

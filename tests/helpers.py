@@ -1,6 +1,10 @@
 """Reference implementations and views that only the tests use."""
 
+import json
+
+import netCDF4
 import numpy as np
+import xarray as xr
 from numba import njit
 
 from solver.cells import counting_sort, make_grid
@@ -49,3 +53,39 @@ def max_nonnegative(values):
     for v in values:
         bits = max(bits, float_bits(v))
     return bits_float(bits)
+
+
+# the documented exception: elapsed seconds, not "seconds since <epoch>"
+TIME_REFERENCE = ("time must be in a valid units format", "time does not have correct time units")
+
+
+def cf_errors(path):
+    """The error messages (high priority) of compliance-checker's CF-1.8 check."""
+    from compliance_checker.runner import CheckSuite, ComplianceChecker
+
+    CheckSuite().load_all_available_checkers()
+    report_file = path.with_suffix(".cf.json")
+    ComplianceChecker.run_checker(str(path), ["cf:1.8"], 0, "normal",
+                                  output_filename=str(report_file), output_format="json")
+    report = json.loads(report_file.read_text())["cf:1.8"]
+    report_file.unlink()
+    return [msg for item in report["high_priorities"] for msg in item["msgs"]]
+
+
+def check_cf(path):
+    errors = cf_errors(path)
+    unexpected = [e for e in errors if not e.startswith(TIME_REFERENCE)]
+    assert not unexpected, unexpected
+    assert errors, "the checker reports the documented time exception (it ran)"
+    with xr.open_dataset(path) as ds:
+        import cf_xarray  # noqa: F401  (registers the .cf accessor)
+
+        assert ds.cf["X"].name == "x" and ds.cf["T"].name == "time"
+        assert not [k for k in ds.attrs if "." in k]
+    with netCDF4.Dataset(path) as nc:
+        for name in ("time", "x"):
+            assert "_FillValue" not in nc[name].ncattrs(), name
+        for name, var in nc.variables.items():
+            assert var.dtype.kind != "i" or var.dtype.itemsize == 4, name
+            if var.ndim >= 1 and name not in nc.dimensions:
+                assert var.filters()["zlib"], name

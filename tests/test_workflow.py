@@ -14,6 +14,7 @@ import pytest
 import xarray as xr
 import yaml
 from conftest import ROOT
+from helpers import check_cf
 
 from solver.output import run_parameters
 
@@ -75,6 +76,10 @@ def test_study_dataset_has_dimensions_and_provenance(finished):
     for name, var in ds.variables.items():
         assert "units" in var.attrs, name
     assert list(ds.barrier_height.values) == [0.0, 0.05]
+
+
+def test_study_dataset_is_cf_clean(finished):
+    check_cf(finished / "results" / "study.nc")
 
 
 def test_figures_exist_and_are_not_empty(finished):
@@ -270,3 +275,90 @@ def test_cluster_generic_profile_submits_and_completes(tmp_path):
     for L, H in ((0.25, 0.0), (0.5, 0.05)):  # the two cases run; the others are NaN
         assert np.all(np.isfinite(ds.max_scour_depth.sel(apron_length=L, barrier_height=H)))
     assert int(np.isnan(ds.max_scour_depth.values).sum()) == 2 * 2  # 2 cases x K = 2
+
+
+BAD_GRIDS = [
+    ("apron_length_mm\tbarrier_height_mm\n250\tlow\n", "row 2: barrier_height_mm"),
+    ("apron_length_mm\tbarrier_height_mm\n250\t0\n500.5\t25\n", "row 3: apron_length_mm"),
+    ("apron_length_mm\tbarrier_height_mm\n250\n", "row 2: barrier_height_mm"),
+    ("apron_length_mm,barrier_height_mm\n250,0\n", "the columns must be"),
+    ("apron_length_mm\tbarrier_height_mm\n", "no cases"),
+]
+
+
+@pytest.mark.parametrize("grid, message", BAD_GRIDS)
+def test_a_bad_grid_fails_the_dry_run_naming_the_row(tmp_path, grid, message):
+    project = project_copy(tmp_path)
+    (project / "params" / "study_grid_test.tsv").write_text(grid)
+    r = snakemake(project, "-n", *TEST_CONFIG)
+    out = r.stdout + r.stderr
+    assert r.returncode != 0 and message in out, out[-2000:]
+    assert "pandas/" not in out  # the workflow's message, not a raw pandas traceback
+
+
+@pytest.mark.parametrize("setting, key", [
+    ("analysis_window: [0.3, 0.1]", "analysis_window"),
+    ("profile_time: 99", "profile_time"),
+    ("output_interval: 1.0", "output_interval"),
+])
+def test_inconsistent_times_fail_the_dry_run(tmp_path, setting, key):
+    project = project_copy(tmp_path)
+    (project / "params" / "bad.yaml").write_text(setting + "\n")
+    r = snakemake(project, "-n", *TEST_CONFIG, "params/bad.yaml")
+    out = r.stdout + r.stderr
+    assert r.returncode != 0 and f"{key}:" in out, out[-2000:]
+
+
+@pytest.mark.parametrize("grid_row, extra, message", [
+    ("5000\t25", [], "apron.length"),
+    ("500\t10", [], "solids.barrier.z"),  # under two particles at dp = 25 mm
+    ("500\t0", ["--config", "extra_set=[apron.lenght=1]"], "did you mean 'apron.length'"),
+])
+def test_cases_the_solver_refuses_fail_in_seconds_before_any_run(tmp_path, grid_row, extra,
+                                                                 message):
+    project = project_copy(tmp_path)
+    (project / "params" / "study_grid_test.tsv").write_text(
+        f"apron_length_mm\tbarrier_height_mm\n{grid_row}\n")
+    r = snakemake(project, "results/runs/manifest.tsv", "--cores", "1", *TEST_CONFIG, *extra)
+    assert r.returncode != 0
+    log = (project / "results" / "logs" / "check_runs.log").read_text()
+    assert message in log and "case L" in log, log
+    assert not (project / "results" / "runs" / "manifest.tsv").exists()
+
+
+def test_kill_9_then_the_same_command_finishes(tmp_path):
+    """The workflow killed with SIGKILL mid-run: its running solver job stops by itself
+    (no orphan writing into results/), and the same command finishes the study with
+    nothing to unlock or rerun by hand."""
+    import os
+    import signal
+    import time
+
+    project = project_copy(tmp_path)
+    (project / "params" / "study_grid_test.tsv").write_text(
+        "apron_length_mm\tbarrier_height_mm\n250\t0\n")
+    command = ["snakemake", "--workflow-profile", "workflow/profiles/test", *TEST_CONFIG,
+               "--config", "realizations=2", "dp=0.0125"]  # runs of ~15 s: killed mid-run
+    proc = subprocess.Popen(command, cwd=project, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    logs = project / "results" / "logs" / "simulate"
+    deadline = time.time() + 300
+    while not (logs.exists() and list(logs.glob("*.log"))):  # a run has started
+        assert proc.poll() is None and time.time() < deadline, "no run started"
+        time.sleep(0.5)
+    time.sleep(2.0)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    # the jobs' watchdogs look once a second; a job inside a compilation answers after it
+    t_kill = time.time()
+    while subprocess.run(["pgrep", "-f", str(project / ".snakemake" / "scripts")],
+                         capture_output=True).returncode == 0:
+        assert time.time() < t_kill + 90, "orphaned solver jobs"
+        time.sleep(0.5)
+    print(f"jobs stopped {time.time() - t_kill:.1f} s after the kill")
+    assert not list((project / "results" / "runs").glob("*/r*/run.nc"))
+    r = subprocess.run(command, cwd=project, capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr[-3000:]
+    with xr.open_dataset(project / "results" / "study.nc") as ds:
+        assert ds.sizes["realization"] == 2
+        assert np.all(np.isfinite(ds.max_scour_depth.values))

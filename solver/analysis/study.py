@@ -22,6 +22,7 @@ SERIES_VARS = ("max_scour_depth", "max_scour_x", "eroded_area", "deposited_area"
                "front_position", "water_mass", "sediment_mass", "max_density_error",
                "max_density_error_water", "density_error_water_p999", "kinetic_energy",
                "n_suspended", "deep_bed_displacement")
+INTEGER_ATTRS = ("n_particles", "n_steps")
 RUN_ATTRS = ("dp", "n_particles", "n_steps", "wall_time_s", "c0", "max_mach")
 # the figures of merit of one run (docs/uncertainty.md); ensemble statistics of each
 FIGURES_OF_MERIT = ("max_scour_depth", "max_scour_time", "max_scour_location",
@@ -89,7 +90,8 @@ def case_dataset(run: xr.Dataset, apron_length, barrier_height, window, instants
         ds["eroded_area_at_instant"] = ("instant", at["eroded_area"].values)
         ds = ds.assign_coords(instant=("instant", np.asarray(instants, dtype=float)))
     for name in RUN_ATTRS:
-        ds[name] = float(run.attrs.get(name, np.nan))
+        value = run.attrs.get(name, np.nan)
+        ds[name] = int(value) if name in INTEGER_ATTRS else float(value)
     ds["seed"] = int(run_parameters(run).get("realization.seed", -1))
     return ds.expand_dims(apron_length=[float(apron_length)],
                           barrier_height=[float(barrier_height)],
