@@ -4,7 +4,7 @@
 scene: study_case
 grid: params/study_grid.tsv          # apron length x barrier height, integer millimetres
 dp: 0.0125                           # m; the smallest barrier (25 mm) is two particles tall
-t_end: 2.0                           # s of physical time (STUDY.md)
+t_end: 2.0                           # s of physical time (docs/study.md)
 output_interval: 0.05                # s
 analysis_window: [0.0, 2.0]          # s; the max scour depth is the maximum over it
 # Ensembles (docs/uncertainty.md): K runs per case differing only in a seeded initial

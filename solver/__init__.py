@@ -12,4 +12,4 @@ def reference_data(name):
     """A reference data file shipped with the package (solver/data/), as a path."""
     return files("solver.data") / name
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

@@ -5,8 +5,8 @@ The particles are then reordered by cell (`order`), so each cell is a contiguous
 of indices [cell_start[c], cell_start[c + 1]) and a row of 2 reach + 1 neighbouring cells
 is one contiguous run too (cells are numbered row by row). Half-radius cells (reach 2)
 are the default: the 5 x 5 block around a particle holds 6.25 R^2 of candidates instead
-of the 9 R^2 of a 3 x 3 block of R-wide cells (the circle is pi R^2), which made the
-neighbour search 20 % faster at dp = 0.01.
+of the 9 R^2 of a 3 x 3 block of R-wide cells (the circle is pi R^2): fewer candidates
+for the same neighbours (docs/performance.md).
 """
 
 from typing import NamedTuple

@@ -1,4 +1,4 @@
-"""Diagnostics sampled at every output instant (PHYSICS.md section 8)."""
+"""Diagnostics sampled at every output instant (docs/model.md section 8)."""
 
 import numpy as np
 

@@ -12,8 +12,8 @@ def tait_b(c0: float, rho0: float, gamma: float) -> float:
 @njit(cache=True)
 def pressure(rho, rho0, b, gamma):
     """p = B [(rho/rho0)^gamma - 1]; an integer gamma (7, the default) by repeated
-    squaring: a pow() call was most of the cost of the integrator's loops (0.28 against
-    0.05 ms for 22 808 particles), and the two agree to round-off."""
+    squaring: a pow() call was most of the cost of the integrator's loops
+    (docs/performance.md), and the two agree to round-off."""
     ratio = rho / rho0
     n = int(gamma)
     if n != gamma:

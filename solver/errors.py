@@ -11,4 +11,4 @@ class InputError(ValueError):
 
 
 class StabilityError(RuntimeError):
-    """The run left the model's validity (PHYSICS.md section 7 guards); exit code 3."""
+    """The run left the model's validity (docs/model.md section 7 guards); exit code 3."""

@@ -11,14 +11,9 @@ division check (error_model="numpy") and no float max (the time-step signal is r
 as the integer bits of a non-negative float, which order the same way), so LLVM runs it
 over 4 neighbours at a time (AVX2); per-particle quantities the pairs need (V_b, tau_b/rho_b^2,
 the velocity and viscosity a neighbour shows) are gathered once per evaluation
-(`gather_fields`). The vectorised sums are 1.5x faster than the same sums with branches
-(dp = 0.01, one thread); with the neighbour list, a whole step of study_case at dp =
-0.005 (t = 1 s) takes 13.3 ms on one thread, against 25.3 ms with the former branchy
-loop that searched the cells in both evaluations (and, in a later session of this
-machine, 12.4 ms with the list kept over steps against 14.5 ms searching every step;
-this loop is then 60 % of a step).
+(`gather_fields`). docs/performance.md has what each of these choices gained.
 
-Viscous term (choice (i) of PHYSICS.md section 4, the Morris / Lo & Shao operator):
+Viscous term (choice (i) of docs/model.md section 4, the Morris / Lo & Shao operator):
     sum_b m_b (mu_a + mu_b) / (rho_a rho_b) * (r_ab . grad W) / (r^2 + eta^2) * u_ab,
 where (mu_a + mu_b) stands for twice the pair viscosity: by default (physics.
 viscosity_mean) the harmonic mean 2 mu_a mu_b / (mu_a + mu_b), which across a water-

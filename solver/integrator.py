@@ -77,7 +77,7 @@ def corrector(x, z, vx, vz, rho, press, is_fluid, frozen, phase, drho, ax, az,
 
 @njit(cache=True)
 def time_step_limits(ax, az, visc_signal, mu, nu_t, rho, is_fluid, frozen, h, c0):
-    """(dt_f, dt_cv, dt_nu) of PHYSICS.md section 7, before the CFL factor, over the
+    """(dt_f, dt_cv, dt_nu) of docs/model.md section 7, before the CFL factor, over the
     particles that move (held sediment integrates no force)."""
     amax = 0.0
     smax = 0.0

@@ -38,7 +38,7 @@ def gradient_factor(r, h, alpha):
 
 
 def smoothing_length(dp: float, coefh: float = 1.0) -> float:
-    """h = coefh * sqrt(2) * dp (PHYSICS.md section 1)."""
+    """h = coefh * sqrt(2) * dp (docs/model.md section 1)."""
     return coefh * math.sqrt(2.0) * dp
 
 

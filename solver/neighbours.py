@@ -40,7 +40,7 @@ def _fill(x, z, is_fluid, cell_start, grid, radius2, table, count):
 
     Branch-free: every candidate is written to the next free slot, and the slot is kept
     only if the candidate is a neighbour (a store instead of a branch that goes either
-    way at random; 20 % faster). A row is complete only if max(count) < width.
+    way at random). A row is complete only if max(count) < width.
     """
     n = x.shape[0]
     last = table.shape[1] - 1

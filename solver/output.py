@@ -64,7 +64,7 @@ VARIABLES = {
 
 # Simulated time has no calendar date, while CF's time units name one ("seconds since
 # <epoch>"): time is elapsed seconds, the one documented exception to CF-1.8
-# (docs/datasets.md); a made-up epoch would make every reader decode dates.
+# (docs/interfaces.md); a made-up epoch would make every reader decode dates.
 TIME_ATTRS = {"units": "s", "long_name": "simulated time from the start of the run",
               "standard_name": "time", "axis": "T"}
 X_ATTRS = {"units": "m", "long_name": "distance from the upstream wall", "axis": "X"}

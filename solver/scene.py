@@ -79,7 +79,7 @@ PHYSICS = {
     # fluid |rho/rho0 - 1| beyond which the run stops (weak compressibility lost). Above
     # the water hammer of an impact, |rho/rho0 - 1| ~ v/c0 (tests/test_validation_water.py):
     # the study's jets reach max|u|/c0 = 0.16 at dp = 0.005, and a 0.1 limit stopped a
-    # paper case on one grain hit at 4.4 m/s (issue 5). DualSPHysics' RhopOut is +-30 %.
+    # paper case on one grain hit at 4.4 m/s. DualSPHysics' RhopOut is +-30 %.
     "density_error_limit": _pos(0.2, hi=1.0),
     "min_dt_ratio": _pos(1e-4, hi=1.0),
     # extra radius of the kept neighbour list, in h: the cells are searched again only when
@@ -122,7 +122,7 @@ SCHEMA = {
         "released_mu0_factor": Param("float", 50.0, lo=1.0, hi=1e6, lo_closed=True),
         "suspension_fraction": Param("float", 0.3, lo=0.0, hi=1.0),
         "bed_fraction": Param("float", 0.5, lo=0.0, hi=1.0),
-        # unyielded material: the Cross plateau mu0 (viscous, PHYSICS.md S8) or held
+        # unyielded material: the Cross plateau mu0 (viscous, docs/model.md S8) or held
         # rigid until it yields (rigid: see solver/rheology.py)
         "unyielded": Param("choice", "viscous", choices=("viscous", "rigid")),
         # tau_y = tan(phi) p' + c on the shear plane, or the plane-strain Drucker-Prager

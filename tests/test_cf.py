@@ -1,5 +1,5 @@
 """run.nc against CF-1.8 (compliance-checker) and read by cf_xarray: no errors but the
-documented one (simulated time has no epoch: docs/datasets.md), axes found, counters as
+documented one (simulated time has no epoch: docs/interfaces.md), axes found, counters as
 32-bit integers, data compressed, no dotted attribute names."""
 
 import subprocess

@@ -1,5 +1,5 @@
 """Command line: run writes a CF dataset; bad input exits 2 naming the parameter and
-writes nothing; bench prints the JSON object of INTERFACES.md."""
+writes nothing; bench prints the JSON object of docs/interfaces.md."""
 
 import json
 import subprocess

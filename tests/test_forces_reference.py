@@ -1,6 +1,6 @@
 """The vectorised force loop against a plain NumPy evaluation of the same sums.
 
-The reference below is written from the equations (PHYSICS.md S3-S5, the viscous operator,
+The reference below is written from the equations (docs/model.md S3-S5, the viscous operator,
 SPS, delta-SPH with the hydrostatic difference, the no-slip ghost velocity, c_v) over all
 pairs of a small random cloud of water, sediment, held sediment and wall particles, with
 no neighbour list and no vectorisation tricks. Both must agree to round-off for every

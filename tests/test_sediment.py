@@ -1,4 +1,4 @@
-"""Sediment-phase verification cases of PHYSICS.md section 9 (4-7) and the study scene."""
+"""Sediment-phase verification cases of docs/model.md section 9 (4-7) and the study scene."""
 
 import copy
 import math
@@ -40,7 +40,7 @@ def test_bingham_plug_flow():
     half-width that best fits the measured profile with the analytic Bingham form within
     5 % of y0 = tau_y / (rho F).
     D = 10 dp, Cross regularisation mu0 = 100 mu_B (mu0 = 1000 mu_B needs 10x the steps
-    for a plug speed 4 % slow instead of 4.5 % fast: see the closing note of issue 3)."""
+    for a plug speed 4 % slow instead of 4.5 % fast)."""
     sim, _, _ = run_scene("bingham_plug", ["resolution.dp=channel.gap / 10",
                                            "sediment.mu0_factor=100"])
     p, dp = sim.p, sim.model.dp

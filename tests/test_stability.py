@@ -33,7 +33,7 @@ def assert_sound(sim, rec, water_density_error=0.03, bulk_only=False):
     water_density_error for every particle, or with bulk_only for the bulk (99.9 % of
     the water particles), every particle then within the water-hammer bound: a jet's
     impact compresses the particles that hit by v_n / c0, which at the study's c0 =
-    20 sqrt(g H0) and speeds up to 1.25 x Ritter's reaches 4-6 % (issue 5's note)."""
+    20 sqrt(g H0) and speeds up to 1.25 x Ritter's reaches 4-6 %."""
     assert series(rec, "n_outside").max() == 0
     for key in ("water_mass", "sediment_mass"):
         if key in rec.series:
@@ -164,7 +164,7 @@ def test_long_run_ten_seconds():
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="the unyielded bed creeps as a mu0 = 1000 mu_B fluid "
                    "squeezed by the surge (lower half of the bed: median 25 mm in 1 s, "
-                   "0.16 m in 10 s at dp = 0.02) and piles up at the end wall: issue 5's note")
+                   "0.16 m in 10 s at dp = 0.02) and piles up at the end wall")
 def test_long_run_bed_far_downstream_stays():
     """No drift of the bed beyond the scour zone (the viscous unyielded option)."""
     _assert_far_bed_stays(*_ten_seconds())

@@ -1,4 +1,4 @@
-"""Water-phase verification cases of PHYSICS.md section 9 (1-3), against analytic
+"""Water-phase verification cases of docs/model.md section 9 (1-3), against analytic
 solutions and the Koshizuka & Oka (1996) experiment."""
 
 import math
@@ -33,7 +33,7 @@ def test_dam_break_front_follows_koshizuka_oka(ko_data):
 
     L/30 particles across the column. No time shift, no extra viscosity: the
     simulated gate opens instantly, so the front leads the experiment (about 19 % at
-    T = 2.7 here, as stock PySPH does); see the closing note of issue 2 for finer dp."""
+    T = 2.7 here, as stock PySPH does)."""
     sim, rec, _ = run_scene("dam_break_ko", ["resolution.dp=column.width / 30"])
     width = sim.scene.get("column.width")
     height = sim.scene.get("column.height")
@@ -107,7 +107,7 @@ def test_water_hammer_on_the_floor(v):
     water the shock has stopped is compressed as Rankine-Hugoniot says, rho/rho0 - 1 ~
     v/c0, within 3 %. This is the compression a jet's impact gives the particles that
     hit, whatever dp: at the study's c0 and speeds it is the 4-6 % single-particle peak
-    of the density error (tests/test_stability.py, issue 5's note)."""
+    of the density error (tests/test_stability.py)."""
     from solver.geometry import WATER
     from solver.scene import load_scene
     from solver.simulation import Simulation

@@ -18,14 +18,14 @@ from helpers import check_cf
 
 from solver.output import run_parameters
 
-TEST_CONFIG = ["--configfiles", "params/study.yaml", "params/study_test.yaml"]
+TEST_CONFIG = ["--configfiles", "params/study.yaml", ".test/config/config.yaml"]
 
 
 def project_copy(tmp: Path) -> Path:
     dest = tmp / "project"
     dest.mkdir()
     shutil.copy(ROOT / "Snakefile", dest)
-    for folder in ("workflow", "params"):
+    for folder in ("workflow", "params", ".test"):
         shutil.copytree(ROOT / folder, dest / folder)
     return dest
 
@@ -233,7 +233,7 @@ def test_refine_adds_cases_between_the_best(finished):
 def test_nothing_to_redo_then_only_the_new_case(finished):
     r = snakemake(finished, "-n", *TEST_CONFIG)
     assert r.returncode == 0 and scheduled(r.stdout, "simulate") == 0, r.stdout[-2000:]
-    grid = finished / "params" / "study_grid_test.tsv"
+    grid = finished / ".test" / "config" / "grid.tsv"
     grid.write_text(grid.read_text() + "750\t50\n")
     r = snakemake(finished, "-n", *TEST_CONFIG)
     assert scheduled(r.stdout, "simulate") == 2, r.stdout[-2000:]  # K = 2 realizations
@@ -266,7 +266,7 @@ def test_lint_is_clean():
 def test_cluster_generic_profile_submits_and_completes(tmp_path):
     """The cluster profile, with its local submit command, runs two cases for real."""
     project = project_copy(tmp_path)
-    grid = project / "params" / "study_grid_test.tsv"
+    grid = project / ".test" / "config" / "grid.tsv"
     grid.write_text("apron_length_mm\tbarrier_height_mm\n250\t0\n500\t50\n")
     r = snakemake(project, "results/study.nc", "--workflow-profile",
                   "workflow/profiles/cluster-generic", *TEST_CONFIG)
@@ -289,7 +289,7 @@ BAD_GRIDS = [
 @pytest.mark.parametrize("grid, message", BAD_GRIDS)
 def test_a_bad_grid_fails_the_dry_run_naming_the_row(tmp_path, grid, message):
     project = project_copy(tmp_path)
-    (project / "params" / "study_grid_test.tsv").write_text(grid)
+    (project / ".test" / "config" / "grid.tsv").write_text(grid)
     r = snakemake(project, "-n", *TEST_CONFIG)
     out = r.stdout + r.stderr
     assert r.returncode != 0 and message in out, out[-2000:]
@@ -317,7 +317,7 @@ def test_inconsistent_times_fail_the_dry_run(tmp_path, setting, key):
 def test_cases_the_solver_refuses_fail_in_seconds_before_any_run(tmp_path, grid_row, extra,
                                                                  message):
     project = project_copy(tmp_path)
-    (project / "params" / "study_grid_test.tsv").write_text(
+    (project / ".test" / "config" / "grid.tsv").write_text(
         f"apron_length_mm\tbarrier_height_mm\n{grid_row}\n")
     r = snakemake(project, "results/runs/manifest.tsv", "--cores", "1", *TEST_CONFIG, *extra)
     assert r.returncode != 0
@@ -335,7 +335,7 @@ def test_kill_9_then_the_same_command_finishes(tmp_path):
     import time
 
     project = project_copy(tmp_path)
-    (project / "params" / "study_grid_test.tsv").write_text(
+    (project / ".test" / "config" / "grid.tsv").write_text(
         "apron_length_mm\tbarrier_height_mm\n250\t0\n")
     command = ["snakemake", "--workflow-profile", "workflow/profiles/test", *TEST_CONFIG,
                "--config", "realizations=2", "dp=0.0125"]  # runs of ~15 s: killed mid-run
@@ -362,3 +362,30 @@ def test_kill_9_then_the_same_command_finishes(tmp_path):
     with xr.open_dataset(project / "results" / "study.nc") as ds:
         assert ds.sizes["realization"] == 2
         assert np.all(np.isfinite(ds.max_scour_depth.values))
+
+
+def test_rule_environment_installs_this_version():
+    """The rules' conda environment installs the solver by version, this one."""
+    import solver
+
+    env = yaml.safe_load((ROOT / "workflow" / "envs" / "sph.yaml").read_text())
+    pip = next(d["pip"] for d in env["dependencies"] if isinstance(d, dict))
+    assert pip == [f"dam-scour-sph=={solver.__version__}"]
+
+
+def test_workflow_as_a_module_from_another_folder(tmp_path):
+    """A study in its own folder uses the workflow as a Snakemake module (README): its
+    own config, grid and results; the dry run schedules its runs."""
+    (tmp_path / "grid.tsv").write_text("apron_length_mm\tbarrier_height_mm\n500\t0\n")
+    config = yaml.safe_load((ROOT / "params" / "study.yaml").read_text())
+    config.update(yaml.safe_load((ROOT / ".test" / "config" / "config.yaml").read_text()))
+    config["grid"] = "grid.tsv"
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(config))
+    (tmp_path / "Snakefile").write_text(
+        'configfile: "config.yaml"\n\n\n'
+        f'module scour:\n    snakefile:\n        "{ROOT / "Snakefile"}"\n'
+        "    config:\n        config\n\n\n"
+        "use rule * from scour as scour_*\n")
+    r = snakemake(tmp_path, "-n", "--cores", "2", "scour_all")
+    assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
+    assert scheduled(r.stdout, "scour_simulate") == 2  # one case, K = 2

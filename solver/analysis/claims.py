@@ -1,4 +1,4 @@
-"""The paper's claims (STUDY.md), each tested on the study database with its confidence.
+"""The paper's claims (docs/study.md), each tested on the study database with its confidence.
 
 Every verdict is computed from the ensemble: "holds" or "refuted" only where the
 confidence interval of the measured effect excludes zero (or the stated band) on one side,

@@ -1,4 +1,4 @@
-"""Figures: per-run snapshots (erodible dam break) and the study figures of STUDY.md
+"""Figures: per-run snapshots (erodible dam break) and the study figures of docs/study.md
 (Fig 5/6, 7, 8, 9 styles, S(t), a map of the figure of merit, a close-up of the scour
 hole). Matplotlib only; each study figure is written as PNG and PDF at journal width
 (17 cm), one colour per barrier state throughout."""

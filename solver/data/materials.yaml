@@ -1,6 +1,6 @@
 # Sediment materials. A scene picks one by name (sediment.material) and may override
 # any property under sediment:. SI units. Saturated density follows from
-# rho_sat = (1 - porosity) density + porosity rho_water (PHYSICS.md section 2).
+# rho_sat = (1 - porosity) density + porosity rho_water (docs/model.md section 2).
 pvc:
   density: 1540.0            # rho_s, kg/m3
   grain_diameter: 0.0035     # m

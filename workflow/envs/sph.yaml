@@ -1,17 +1,10 @@
-# Conda environment of every rule (used with --sdm conda); the project itself from source.
+# Conda environment of every rule (snakemake --sdm conda): the solver by its version, the
+# one this workflow was written for (tests/test_workflow.py checks the two agree). pip
+# takes it from PyPI, or from a wheel built from this repository:
+#   pip wheel --no-deps -w dist . && export PIP_FIND_LINKS=$PWD/dist
 channels: [conda-forge]
 dependencies:
   - python>=3.11
-  - numba>=0.59
-  - numpy>=1.26
-  - pandas>=2.0
-  - scipy>=1.11
-  - xarray>=2024.1
-  - netcdf4>=1.6
-  - matplotlib>=3.8
-  - pyyaml>=6.0
-  - tqdm>=4.66
-  - meshio>=5.3
   - pip
   - pip:
-      - -e ../..
+      - dam-scour-sph==0.2.0

@@ -49,7 +49,7 @@ rule optimum:
 
 
 rule claims:
-    """The paper's claims (STUDY.md) tested on the study database: measured effect,
+    """The paper's claims (docs/study.md) tested on the study database: measured effect,
     confidence interval and verdict."""
     input:
         study="results/study.nc",

@@ -1,4 +1,4 @@
-"""Snakemake script: the study figures (STUDY.md Fig 5/6, 7, 8, 9 styles, S(t), the map
+"""Snakemake script: the study figures (docs/study.md Fig 5/6, 7, 8, 9 styles, S(t), the map
 of the figure of merit and the close-up of the scour hole), PNG and PDF."""
 
 import json

@@ -1,6 +1,6 @@
 name: bingham_plug
 description: >
-  Body-force-driven Bingham flow between two plates, periodic in x (PHYSICS.md
+  Body-force-driven Bingham flow between two plates, periodic in x (docs/model.md
   section 9, case 4). Sediment phase only (no water: p' = p), friction angle 0 so the
   yield stress is the cohesion: tau_y = kappa_c = c. Analytic solution with
   tau(y) = rho F |y| (y from the channel centre): plug half-width y0 = tau_y / (rho F),

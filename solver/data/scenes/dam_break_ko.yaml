@@ -2,7 +2,7 @@ name: dam_break_ko
 description: >
   Collapse of a water column on a dry rigid floor, Koshizuka & Oka (1996) geometry:
   column of width L = column.width and height 2L against the upstream wall of a tank 4L
-  long (PHYSICS.md section 9, case 2). Data: solver/data/koshizuka_oka_1996_front.csv,
+  long (docs/model.md section 9, case 2). Data: solver/data/koshizuka_oka_1996_front.csv,
   T = t sqrt(2 g / L), Z = x_front / L. The gate is removed instantaneously at t = 0.
 parameters:
   column: {width: 0.146, height: 2 * column.width}

@@ -1,6 +1,6 @@
 name: dam_break_study_rigid
 description: >
-  The study tank of STUDY.md without sediment or barrier: 3.0 m long, rigid floor at
+  The study tank of docs/study.md without sediment or barrier: 3.0 m long, rigid floor at
   z = 0.10 over the whole length, a 1.0 m x 0.35 m water column against the upstream
   wall, dry downstream, gate removed at t = 0.
 parameters:

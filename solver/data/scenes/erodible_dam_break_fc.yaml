@@ -1,7 +1,7 @@
 name: erodible_dam_break_fc
 description: >
-  Dam break over an erodible bed, Fraccarollo & Capart (2002) style (STUDY.md validation
-  scene; PHYSICS.md section 9, case 7): a 2.0 m flume with a saturated PVC bed along its
+  Dam break over an erodible bed, Fraccarollo & Capart (2002) style (docs/study.md validation
+  scene; docs/model.md section 9, case 7): a 2.0 m flume with a saturated PVC bed along its
   whole length, reservoir water upstream of a gate removed at t = 0, dry bed downstream.
   Two geometries are parameters of this one scene:
     seed paper (default):  reservoir.length = 0.5, reservoir.depth = 0.2

@@ -1,7 +1,7 @@
 name: poiseuille
 description: >
   Body-force-driven laminar flow between two fixed plates, periodic in x
-  (PHYSICS.md section 9, case 3). Analytic steady profile:
+  (docs/model.md section 9, case 3). Analytic steady profile:
   u(z) = F / (2 nu) z (D - z), centre speed F D^2 / (8 nu), with nu = mu / rho.
   Gravity is off and c0 is set directly (10 x the centre speed or more).
 parameters:

@@ -1,7 +1,7 @@
 name: settled_bed
 description: >
   A saturated sediment bed 0.10 m thick under 0.25 m of still water in a closed tank
-  (PHYSICS.md section 9, case 5). In equilibrium the skeleton carries the buoyant
+  (docs/model.md section 9, case 5). In equilibrium the skeleton carries the buoyant
   weight: p' = (rho_sat - rho_w) g (z_top - z); the bed surface must not move.
 parameters:
   sediment_layer: {thickness: 0.10}

@@ -1,6 +1,6 @@
 name: still_water
 description: >
-  Still water in a closed 1.0 m x 0.5 m tank filled to 0.3 m (PHYSICS.md section 9, case 1).
+  Still water in a closed 1.0 m x 0.5 m tank filled to 0.3 m (docs/model.md section 9, case 1).
   The probe sits on the floor at mid-tank; hydrostatics gives p = rho g H there.
 tank: {length: 1.0, height: 0.5}
 fluid:

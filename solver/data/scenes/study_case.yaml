@@ -1,6 +1,6 @@
 name: study_case
 description: >
-  One case of the apron / end-barrier study (STUDY.md): a 3.0 m closed tank; rigid floor
+  One case of the apron / end-barrier study (docs/study.md): a 3.0 m closed tank; rigid floor
   flush with the bed top (z = floor.level) from the upstream wall to the end of the apron
   (x = dam.x + apron.length); a saturated PVC bed floor.level thick downstream of it; a
   water column dam.x long and column.height high behind the dam, gate removed at t = 0;

@@ -1,6 +1,6 @@
 name: submerged_slope
 description: >
-  A submerged sediment slope of angle slope.angle_deg (PHYSICS.md section 9, case 6):
+  A submerged sediment slope of angle slope.angle_deg (docs/model.md section 9, case 6):
   a wedge against the upstream wall, flat crest slope.crest long and slope.height high,
   its face descending at slope.angle_deg to the floor, all under still water. Steeper
   than the friction angle it must fail and flatten; 10 degrees gentler it must stand.

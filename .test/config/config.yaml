@@ -1,5 +1,6 @@
-# Overlay of params/study.yaml for the test profile: 2 x 2 cases, dp = 0.025, 0.3 s.
-grid: params/study_grid_test.tsv
+# The test configuration (Snakemake's .test/ convention), an overlay of params/study.yaml:
+# 2 x 2 cases, dp = 0.025, 0.3 s; the CI runs it (tests/test_workflow.py).
+grid: .test/config/grid.tsv
 dp: 0.025
 t_end: 0.3
 output_interval: 0.05
