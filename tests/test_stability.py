@@ -205,3 +205,24 @@ def test_bitwise_reproducible():
         assert np.array_equal(np.asarray(runs[0].profiles[key]),
                               np.asarray(runs[1].profiles[key]), equal_nan=True), key
     assert math.isfinite(runs[0].series["max_scour_depth"][-1])
+
+
+def test_one_and_two_threads_give_identical_runs(tmp_path):
+    """Every kernel gathers into the particle it updates (no racing sums), so the thread
+    count does not change a bit of the result (sediment included)."""
+    import subprocess
+    import sys
+
+    import xarray as xr
+
+    runs = []
+    for k in (1, 2):
+        out = tmp_path / f"t{k}"
+        r = subprocess.run([sys.executable, "-m", "solver", "run", "settled_bed", "--dp", "0.02",
+                            "--t-end", "0.1", "--threads", str(k), "--out", str(out)],
+                           capture_output=True, text=True, timeout=600)
+        assert r.returncode == 0, r.stderr
+        runs.append(xr.open_dataset(out / "run.nc").load())
+    assert runs[0].attrs["n_steps"] > 10
+    for name in runs[0].data_vars:
+        np.testing.assert_array_equal(runs[0][name].values, runs[1][name].values, err_msg=name)

@@ -109,7 +109,11 @@ def ladder_table(runs, profile_time, scour_reach=None):
             k = int(np.argmax(hist.fillna(-np.inf).values))
             prof = ds["bed_elevation"].sel(time=profile_time, method="nearest")
             profiles[(case, dp, realization)] = prof.to_series().dropna()
+            params = run_parameters(ds)
             rows.append({"case": case, "dp": dp, "realization": realization,
+                         # the case as the run itself holds it (m)
+                         "apron_length": float(params["apron.length"]),
+                         "barrier_height": float(params.get("barrier.height", 0.0)),
                          "particles": int(ds.attrs["n_particles"]),
                          "steps": int(ds.attrs["n_steps"]),
                          "wall_time_s": float(ds.attrs["wall_time_s"]),
@@ -168,7 +172,9 @@ def gci_table(table, formal_order=None):
         res = observed_order(group.dp.values, group.max_scour_depth.values, formal_order)
         f1, f2, f3 = res["f"]
         finest = group.loc[group.dp.idxmin()]
-        rows.append({"case": case, "order": res["p"], "order_in_gci": res["p_gci"],
+        rows.append({"case": case, **{k: float(group[k].iloc[0]) for k in
+                                      ("apron_length", "barrier_height") if k in group},
+                     "order": res["p"], "order_in_gci": res["p_gci"],
                      "safety_factor": res["safety"], "gci": res["gci"],
                      "uncertainty": res["uncertainty"], "extrapolated": res["extrapolated"],
                      "kind": res["kind"], "finest_dp": res["h"][0],

@@ -20,9 +20,8 @@ with open_study(sm.input.study) as ds:
     ds = ds.load()
 unc = np.full(ds.max_scour_depth_mean.shape, np.nan)
 for _, row in gci.iterrows():
-    L_mm, H_mm = (int(v) for v in row.case[1:].split("_H"))
-    i = np.nonzero(np.isclose(ds.apron_length.values, L_mm / 1000))[0]
-    j = np.nonzero(np.isclose(ds.barrier_height.values, H_mm / 1000))[0]
+    i = np.nonzero(np.isclose(ds.apron_length.values, row.apron_length))[0]
+    j = np.nonzero(np.isclose(ds.barrier_height.values, row.barrier_height))[0]
     if not (len(i) and len(j)):
         continue
     # the study runs at a coarser dp than the ladder's finest level
