@@ -152,8 +152,7 @@ class OneLineParser(argparse.ArgumentParser):
     """Usage errors as one line naming the argument (exit 2), like every input error."""
 
     def error(self, message):
-        self.exit(EXIT_INPUT, f"error: {message} (python -m solver {self.prog.split()[-1]} "
-                              "--help)\n")
+        self.exit(EXIT_INPUT, f"error: {message} ({self.prog} --help)\n")
 
 
 def parser():

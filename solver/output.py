@@ -150,6 +150,10 @@ def build_dataset(sim, recorder) -> xr.Dataset:
         "history": f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')} "
                    f"{' '.join(sys.argv)}",
     }
+    timed = sum(sim.part_time_s.values())
+    for k, v in sim.part_time_s.items():  # the first calls include loading the kernels
+        attrs[f"time_{k}_s"] = v
+        attrs[f"time_{k}_fraction"] = v / timed if timed else 0.0
     for k, v in sim.criterion_counts.items():
         attrs[f"dt_limit_{k}_steps"] = v
         attrs[f"dt_limit_{k}_fraction"] = v / sim.steps if sim.steps else 0.0

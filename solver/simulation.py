@@ -26,6 +26,10 @@ from .skeleton import (
 from .yielding import TALLY_SIZE, update_holds
 
 CRITERIA = ("force", "acoustic", "viscous")
+# the parts of a step timed separately: the neighbour list, the pair sums, the SPS
+# stress, the bed columns, the hold/release and the viscosity, the Symplectic update
+# with its time step and guard, and the diagnostics at the outputs
+PARTS = ("neighbours", "forces", "sps", "skeleton", "rheology", "integrator", "output")
 
 
 class Simulation:
@@ -62,12 +66,24 @@ class Simulation:
         self.neighbours = NeighbourList(self.p.n, self.model.neighbour_skin)
         self.mach_warned = False
         self.wall_time_s = 0.0
+        # wall time spent in each part of a step (run.nc attributes time_<part>_s)
+        self.part_time_s = dict.fromkeys(PARTS, 0.0)
 
     # -- one step -------------------------------------------------------------
+    def _lap(self, part, since):
+        now = wallclock.perf_counter()
+        self.part_time_s[part] += now - since
+        return now
+
     def sort(self):
         """List every particle's neighbours for both evaluations of the step: selected from
         the kept list while it holds every pair of the step, else through a rebuilt cell
         list, with the particles reordered by cell (solver/neighbours.py)."""
+        t0 = wallclock.perf_counter()
+        self._sort()
+        self._lap("neighbours", t0)
+
+    def _sort(self):
         p, m, nl = self.p, self.model, self.neighbours
         # the skin covers the half-step motion at max|u|/c0 up to the warning level and
         # beyond it (the list must hold every pair the predicted positions bring within 2h)
@@ -93,6 +109,7 @@ class Simulation:
 
     def evaluate(self):
         p, m, nl = self.p, self.model, self.neighbours
+        t = wallclock.perf_counter()
         gather_fields(p.rho, p.mass, p.vx, p.vz, p.ghost_vx, p.ghost_vz, p.mu,
                       p.tau_xx, p.tau_xz, p.tau_zz, p.phase, p.is_fluid, p.frozen, *p.gathered())
         interact(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.mu, *p.gathered(), m.rho0,
@@ -100,12 +117,15 @@ class Simulation:
                  p.drho, p.ax, p.az, p.gxx, p.gxz, p.gzx, p.gzz, p.visc_signal,
                  p.ghost_vx_out, p.ghost_vz_out, p.cv)
         p.swap_ghost()
+        t = self._lap("forces", t)
         if m.sps:
             sps_stress(p.gxx, p.gxz, p.gzx, p.gzz, p.rho, p.is_fluid, p.phase, WATER,
                        m.sps_cs_delta2, m.sps_ci_delta2, p.tau_xx, p.tau_xz, p.tau_zz, p.nu_t)
+            t = self._lap("sps", t)
         rp = m.rheology
         if rp is not None:  # scenes without sediment evaluate no rheology
             self._skeleton()
+            t = self._lap("skeleton", t)
             if rp.rigid_unyielded:
                 col = self.columns
                 update_holds(p.x, p.z, p.vx, p.vz, p.mass, p.phase, p.is_fluid, p.cv,
@@ -113,6 +133,7 @@ class Simulation:
                              col["tau_b"], rp, p.frozen, self.hold_tally)
             sediment_viscosity(p.gxx, p.gxz, p.gzx, p.gzz, p.cv, p.p_eff, p.phase,
                                p.is_fluid, SEDIMENT, rp, p.mu, p.gamma_dot)
+            self._lap("rheology", t)
         self.force_evaluations += 1
 
     def _skeleton(self):
@@ -153,6 +174,7 @@ class Simulation:
         p, m = self.p, self.model
         self.sort()
         self.evaluate()
+        t = wallclock.perf_counter()
         dt, criterion = self.stable_dt()
         if self.dt_initial is None:
             self.dt_initial = dt
@@ -169,11 +191,14 @@ class Simulation:
                 p.ax, p.az, p.x_n, p.z_n, p.vx_n, p.vz_n, p.rho_n, m.rho0, m.b, m.gamma, dt,
                 self.periodic, 0.0, self.period)
         predictor(*args)
+        t = self._lap("integrator", t)
         self.evaluate()
+        t = wallclock.perf_counter()
         corrector(*args)
         self.t += dt
         self.steps += 1
         self._guard()
+        self._lap("integrator", t)
         return dt
 
     def _guard(self):
@@ -213,11 +238,16 @@ class Simulation:
             instants.append(t_end)
         start = wallclock.perf_counter()
         if self.steps == 0:
+            self.part_time_s = dict.fromkeys(PARTS, 0.0)  # as wall_time_s: from here
             self.prime()
         if on_output:
+            t = wallclock.perf_counter()
             on_output(self)
+            self._lap("output", t)
         fmt = "{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]"
-        bar = tqdm(total=t_end, unit="s", disable=not progress, leave=False, bar_format=fmt)
+        # disable=None: tqdm's own switch, a bar only when stderr is a terminal
+        bar = tqdm(total=t_end, unit="s", disable=None if progress else True, leave=False,
+                   bar_format=fmt)
         try:
             for target in instants[1:]:
                 while self.t < target - 1e-12:
@@ -227,7 +257,9 @@ class Simulation:
                         bar.set_postfix_str(f"steps {self.steps}, dt {dt:.2e} s")
                 self.t = target  # remove round-off of the summed steps
                 if on_output:
+                    t = wallclock.perf_counter()
                     on_output(self)
+                    self._lap("output", t)
         finally:
             bar.close()
             self.wall_time_s += wallclock.perf_counter() - start

@@ -9,6 +9,7 @@ import pytest
 import xarray as xr
 
 from solver.output import run_parameters
+from solver.simulation import PARTS
 
 
 def solver(*args, cwd=None):
@@ -37,6 +38,10 @@ def test_run_writes_cf_dataset(tmp_path):
                 "config_sha256", "history"):
         assert key in ds.attrs
     assert ds.free_surface_elevation.dims == ("time", "x")
+    # the timed parts of the steps account for the run's wall time: all but the Python
+    # loop between them (10 %: its share in a run this small)
+    parts = sum(ds.attrs[f"time_{p}_s"] for p in PARTS)
+    assert 0.9 * ds.attrs["wall_time_s"] <= parts <= ds.attrs["wall_time_s"]
     assert (out / "scene.resolved.yaml").exists()
 
 

@@ -38,11 +38,11 @@ def bingham_profile(y, gap, y0, rho_f, mu_b):
 def test_bingham_plug_flow():
     """Case 4: plug speed within 5 % of rho F (D/2 - y0)^2 / (2 mu_B); the plug
     half-width that best fits the measured profile with the analytic Bingham form within
-    5 % of y0 = tau_y / (rho F).
-    D = 10 dp, Cross regularisation mu0 = 100 mu_B (mu0 = 1000 mu_B needs 10x the steps
-    for a plug speed 4 % slow instead of 4.5 % fast)."""
-    sim, _, _ = run_scene("bingham_plug", ["resolution.dp=channel.gap / 10",
-                                           "sediment.mu0_factor=100"])
+    5 % of y0 = tau_y / (rho F) (5 %: the plug edge is resolved to half a dp of the 10
+    across the gap, and the Cross plateau shears the plug slightly). D = 10 dp, the
+    default Cross plateau mu0 = 1000 mu_B."""
+    sim, _, _ = run_scene("bingham_plug", ["resolution.dp=channel.gap / 10"])
+    assert sim.scene.get("sediment.mu0_factor") == 1000.0  # the default
     p, dp = sim.p, sim.model.dp
     gap, y0, uc = (sim.scene.get(k) for k in ("channel.gap", "plug.half_width", "plug.speed"))
     tau_y = sim.scene.get("sediment.cohesion")

@@ -5,8 +5,8 @@ description: >
   yield stress is the cohesion: tau_y = kappa_c = c. Analytic solution with
   tau(y) = rho F |y| (y from the channel centre): plug half-width y0 = tau_y / (rho F),
   plug speed u_c = rho F (D/2 - y0)^2 / (2 mu_B). plug.half_width and plug.speed set
-  the cohesion and the body force; mu0_factor is the Cross regularisation (the explicit
-  viscous time step scales with 1/mu0, see the test for the accuracy it buys).
+  the cohesion and the body force; the Cross plateau is the default mu0 = 1000 mu_B (the
+  explicit viscous time step scales with 1/mu0).
 parameters:
   channel: {gap: 0.1}
   plug: {half_width: 0.025, speed: 0.01}
@@ -21,7 +21,6 @@ sediment:
   bingham_viscosity: 10.0
   # tau_y = rho F y0 with rho F = 2 mu_B u_c / (D/2 - y0)^2; rho = (1 - n) rho_s (dry)
   cohesion: 2 * sediment.bingham_viscosity * plug.speed * plug.half_width / (channel.gap / 2 - plug.half_width) ** 2
-  mu0_factor: 100.0
 fluid:
   channel: {phase: sediment, x: [0.0, tank.length], z: [0.0, channel.gap]}
 resolution: {dp: channel.gap / 16}
