@@ -25,7 +25,7 @@ def project_copy(tmp: Path) -> Path:
     dest = tmp / "project"
     dest.mkdir()
     shutil.copy(ROOT / "Snakefile", dest)
-    for folder in ("workflow", "params", ".test"):
+    for folder in ("workflow", "params", ".test", "profiles"):
         shutil.copytree(ROOT / folder, dest / folder)
     return dest
 
@@ -258,6 +258,14 @@ def test_default_profile_schedules_fifteen_cases_times_k(tmp_path):
     assert "threads: 2" not in r.stdout
 
 
+def test_the_default_profile_is_used_without_asking(tmp_path):
+    """`snakemake --cores 2` picks up profiles/default (a link to workflow/profiles): the
+    resume settings of the README's command come from it."""
+    project = project_copy(tmp_path)
+    r = snakemake(project, "-n")
+    assert r.returncode == 0 and "profile profiles/default" in r.stdout + r.stderr
+
+
 def test_lint_is_clean():
     r = snakemake(ROOT, "--lint")
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
@@ -337,8 +345,9 @@ def test_kill_9_then_the_same_command_finishes(tmp_path):
     project = project_copy(tmp_path)
     (project / ".test" / "config" / "grid.tsv").write_text(
         "apron_length_mm\tbarrier_height_mm\n250\t0\n")
-    command = ["snakemake", "--workflow-profile", "workflow/profiles/test", *TEST_CONFIG,
-               "--config", "realizations=2", "dp=0.0125"]  # runs of ~15 s: killed mid-run
+    # the README's command (the default profile, found through profiles/), on the test study
+    command = ["snakemake", "--cores", "2", *TEST_CONFIG,
+               "--config", "realizations=2", "dp=0.0125"]  # runs of ~45 s: killed mid-run
     proc = subprocess.Popen(command, cwd=project, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
     logs = project / "results" / "logs" / "simulate"

@@ -176,14 +176,21 @@ def grid_sets(L_mm, H_mm):
                 config.get("extra_set", []))
 
 
+def on_lattice(length_mm, dp_um):
+    """A length is a whole number of particles (within the solver's rounding limit)."""
+    q = length_mm * 1000 / dp_um
+    return abs(q - round(q)) <= 0.05 * q
+
+
 def ladder_runs():
     """(case, dp_um, realization) of the resolution ladder, K realizations per level; a
-    level whose barrier would be under two particles is skipped (the solver rejects it)."""
+    level whose barrier would be under two particles or off the lattice is skipped (the
+    solver refuses it rather than build another barrier)."""
     conv = config["convergence"]
     out = []
     for L_mm, H_mm in conv["cases"]:
         for dp_um in conv["dp_um"]:
-            if H_mm == 0 or H_mm * 1000 >= 2 * dp_um:
+            if H_mm == 0 or (H_mm * 1000 >= 2 * dp_um and on_lattice(H_mm, dp_um)):
                 out += [(case_name(L_mm, H_mm), dp_um, r)
                         for r in range(conv["realizations"])]
     return out
