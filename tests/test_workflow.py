@@ -36,6 +36,11 @@ def snakemake(cwd, *args, timeout=900):
     return r
 
 
+def two_thread_runs(output: str) -> list:
+    jobs = re.findall(r"rule simulate:\n((?:\s+.*\n)+)", output)
+    return [j for j in jobs if re.search(r"^\s*threads: 2$", j, re.M)]
+
+
 def scheduled(output: str, rule: str) -> int:
     m = re.search(rf"^{rule}\s+(\d+)\s*$", output, re.M)
     return int(m.group(1)) if m else 0
@@ -253,9 +258,16 @@ def test_default_profile_schedules_fifteen_cases_times_k(tmp_path):
     assert "case=L750_H100, realization=2" in two[0]
     # K = 4: 60 runs fill every round, none takes both cores
     r = snakemake(project, "-n", "--cores", "2", "--config", "realizations=4")
-    assert scheduled(r.stdout, "simulate") == 60 and "threads: 2" not in r.stdout
-    r = snakemake(project, "-n", "--cores", "2", "--config", "fill_last_round=false")
-    assert "threads: 2" not in r.stdout
+    assert scheduled(r.stdout, "simulate") == 60 and not two_thread_runs(r.stdout)
+    # (--config would pass "false" as text: the overlay file gives the boolean)
+    (project / "params" / "no_fill.yaml").write_text("fill_last_round: false\n")
+    r = snakemake(project, "-n", "--cores", "2", "--configfiles", "params/study.yaml",
+                  "params/no_fill.yaml")
+    assert r.returncode == 0 and scheduled(r.stdout, "simulate") == 45, r.stdout[-2000:]
+    assert not two_thread_runs(r.stdout)
+    # the check of every run goes first and alone (both cores)
+    check = re.findall(r"rule check_runs:\n((?:\s+.*\n)+)", r.stdout)
+    assert len(check) == 1 and re.search(r"^\s*threads: 2$", check[0], re.M)
 
 
 def test_the_default_profile_is_used_without_asking(tmp_path):
@@ -327,11 +339,13 @@ def test_cases_the_solver_refuses_fail_in_seconds_before_any_run(tmp_path, grid_
     project = project_copy(tmp_path)
     (project / ".test" / "config" / "grid.tsv").write_text(
         f"apron_length_mm\tbarrier_height_mm\n{grid_row}\n")
-    r = snakemake(project, "results/runs/manifest.tsv", "--cores", "1", *TEST_CONFIG, *extra)
+    r = snakemake(project, "--cores", "2", *TEST_CONFIG, *extra)
     assert r.returncode != 0
     log = (project / "results" / "logs" / "check_runs.log").read_text()
     assert message in log and "case L" in log, log
     assert not (project / "results" / "runs" / "manifest.tsv").exists()
+    # no run started: the check ran first and alone
+    assert not (project / "results" / "logs" / "simulate").exists()
 
 
 def test_kill_9_then_the_same_command_finishes(tmp_path):

@@ -144,6 +144,18 @@ def case_threads(wildcards):
     return t
 
 
+def all_local_cores(wildcards):
+    """Threads of a job that must run alone on this machine (check_runs: no run may start
+    beside it, so that a refused case stops the study before any computation); one on a
+    cluster, where it is a job of its own anyway."""
+    if not workflow.local_exec:
+        return 1
+    try:
+        return workflow.cores
+    except WorkflowError:  # no --cores given (a dry run)
+        return 1
+
+
 def run_files():
     return [f"results/runs/{case}/r{r}/run.nc" for case, r in RUNS]
 

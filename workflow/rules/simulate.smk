@@ -1,8 +1,9 @@
 rule check_runs:
     """Every run of the study validated without computing it (scene, geometry, memory):
     a bad grid row or extra_set fails here in seconds, naming the case. It runs first
-    (priority); the runs do not wait for it (a changed grid would rerun them all), and
-    each run refuses bad input itself before computing."""
+    (priority) and alone (all local cores), so a refused case stops the study before any
+    run starts; the runs do not take its output as input (a changed grid would rerun them
+    all), and each run still refuses bad input itself before computing."""
     input:
         **SCENE_INPUTS,
     output:
@@ -19,6 +20,7 @@ rule check_runs:
     benchmark:
         "results/benchmarks/check_runs.tsv"
     priority: 100
+    threads: all_local_cores
     script:
         "../scripts/check_runs.py"
 
