@@ -18,12 +18,11 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
 from tqdm.contrib.logging import logging_redirect_tqdm
 
 from .diagnostics import Recorder
 from .errors import InputError
-from .output import build_dataset, write_atomic
+from .output import build_dataset, scene_yaml, write_atomic
 from .scene import Scene, load_scene
 from .simulation import Simulation
 
@@ -102,11 +101,9 @@ def clear_results(out: Path):
 
 
 def execute(scene_name, out, overrides=(), dp=None, t_end=None, progress=False,
-            snapshots=False, attrs=None) -> Run:
+            snapshots=False) -> Run:
     """Run one scene and write out/run.nc and out/scene.resolved.yaml (and, with
-    snapshots, out/particles/*.vtu with their ParaView time series out/particles.pvd).
-
-    attrs: extra global attributes of run.nc (a study's case identity)."""
+    snapshots, out/particles/*.vtu with their ParaView time series out/particles.pvd)."""
     out = check_output_dir(out)
     run = start(scene_name, overrides, dp, t_end)  # input errors surface here
     out.mkdir(parents=True, exist_ok=True)
@@ -120,11 +117,9 @@ def execute(scene_name, out, overrides=(), dp=None, t_end=None, progress=False,
             writer = SnapshotWriter(staging)
         run.advance(on_output=writer.write if writer else None, progress=progress)
         ds = build_dataset(run.sim, run.recorder)
-        ds.attrs.update(attrs or {})
         if writer is not None:
             writer.finish(out / "particles.pvd", out / "particles")
-        (out / "scene.resolved.yaml").write_text(yaml.safe_dump(
-            {"scene": run.scene.name, "parameters": run.scene.flat}, sort_keys=True))
+        (out / "scene.resolved.yaml").write_text(scene_yaml(run.scene))
         write_atomic(ds, out / "run.nc")  # last: its presence means the run completed
     except BaseException:
         clear_results(out)
