@@ -29,6 +29,8 @@ from .simulation import Simulation
 log = logging.getLogger(__name__)
 
 RESULT_FILES = ("run.nc", "scene.resolved.yaml", "particles", "particles.pvd")
+ORPHAN_GRACE_S = 30  # s a job whose workflow is gone may take to stop cleanly
+EXIT_ORPHANED = 130
 
 
 @dataclass
@@ -152,7 +154,13 @@ def configure_job(log_path, threads=None):
         while os.getppid() == parent:
             time.sleep(1.0)
         log.error("the workflow process %d is gone: stopping", parent)
-        _thread.interrupt_main()
+        # interrupt the main thread until it stops: a compilation in progress may hold
+        # it, or swallow one interrupt; past a grace period, leave at once (a run.nc only
+        # ever appears by a final rename, so nothing that looks complete is left)
+        for _ in range(ORPHAN_GRACE_S):
+            _thread.interrupt_main()
+            time.sleep(1.0)
+        os._exit(EXIT_ORPHANED)
 
     threading.Thread(target=watch, daemon=True).start()
 

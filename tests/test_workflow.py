@@ -361,7 +361,8 @@ def test_kill_9_then_the_same_command_finishes(tmp_path):
         "apron_length_mm\tbarrier_height_mm\n250\t0\n")
     # the README's command (the default profile, found through profiles/), on the test study
     command = ["snakemake", "--cores", "2", *TEST_CONFIG,
-               "--config", "realizations=2", "dp=0.0125"]  # runs of ~45 s: killed mid-run
+               # runs of ~15 s after their compilation: killed mid-run
+               "--config", "realizations=2", "dp=0.0125", "t_end=0.6"]
     proc = subprocess.Popen(command, cwd=project, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
     logs = project / "results" / "logs" / "simulate"
@@ -372,11 +373,11 @@ def test_kill_9_then_the_same_command_finishes(tmp_path):
     time.sleep(2.0)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    # the jobs' watchdogs look once a second; a job inside a compilation answers after it
+    # the jobs' watchdogs look once a second and leave within their 30 s grace
     t_kill = time.time()
     while subprocess.run(["pgrep", "-f", str(project / ".snakemake" / "scripts")],
                          capture_output=True).returncode == 0:
-        assert time.time() < t_kill + 90, "orphaned solver jobs"
+        assert time.time() < t_kill + 40, "orphaned solver jobs"
         time.sleep(0.5)
     print(f"jobs stopped {time.time() - t_kill:.1f} s after the kill")
     assert not list((project / "results" / "runs").glob("*/r*/run.nc"))
