@@ -2,7 +2,9 @@
 (pysph.examples.dam_break_2d, WCSPH, --openmp) and our dam_break_ko scene at the same
 geometry (column 1 x 2, tank 4 wide), the same dx and thread count; wall time,
 particle-evaluations/s and both fronts against Koshizuka & Oka. Each code runs once to
-compile (excluded) and is then timed. Needs `pip install pysph==1.0b2` (extra `bench`)."""
+compile (excluded) and is then timed. At a dx other than the example's own 0.03 PySPH
+runs solver/pysph_dam_break.py, the example with h and m following dx. Needs
+`pip install pysph==1.0b2` (extra `bench`)."""
 
 import glob
 import json
@@ -16,6 +18,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+PYSPH_DX = 0.03  # the dx the stock example's particle h and m are set for
 
 
 def pysph_available() -> bool:
@@ -38,7 +42,9 @@ def run_pysph(dx, tf, threads, delta_sph):
     from pysph.solver.utils import load
 
     out = Path(tempfile.mkdtemp(prefix="pysph_db_"))
-    cmd = [sys.executable, "-m", "pysph.examples.dam_break_2d", "--openmp", "--tf", str(tf),
+    example = ("pysph.examples.dam_break_2d" if math.isclose(dx, PYSPH_DX)
+               else "solver.pysph_dam_break")
+    cmd = [sys.executable, "-m", example, "--openmp", "--tf", str(tf),
            "--dx", str(dx), "-d", str(out), "--pfreq", "100000000"]
     if delta_sph:
         cmd.append("--delta-sph")
@@ -65,7 +71,7 @@ def run_pysph(dx, tf, threads, delta_sph):
         n = sum(a.get_number_of_particles() for a in data["arrays"].values())
         fronts.append((t, _front(fluid.x, dx)))
     return {"wall_s": wall, "particles": n, "steps": steps, "force_evaluations": steps,
-            "particle_evals_per_s": n * steps / wall, "fronts": fronts}
+            "particle_evals_per_s": n * steps / wall, "fronts": fronts, "example": example}
 
 
 def run_ours(dx, tf, threads):

@@ -10,6 +10,7 @@ import yaml
 
 from solver.analysis.convergence import (
     coarse_uncertainty,
+    knob_summary,
     ladder_table,
     observed_order,
     spread_uncertainty,
@@ -183,3 +184,43 @@ def test_budget_table_combines_the_two_errors():
     # with every level affordable, the finest level wins here (its GCI is below the
     # coarser levels' errors by construction of coarse_uncertainty)
     assert rec.iloc[1].dp == 0.005
+
+
+def _knob_runs(values, knob, other_value, rng, n=6, sd=0.002):
+    rows = []
+    for value, mean in values:
+        for _ in range(n):
+            cfl, cs = (value, other_value) if knob == "cfl" else (other_value, value)
+            rows.append({"cfl": cfl, "coefsound": cs, "status": "ok",
+                         "max_scour_depth": mean + sd * rng.standard_normal(),
+                         "steps": 100 / cfl, "wall_time_s": 10 / cfl,
+                         "max_density_error_water": 0.01 * cs / 20})
+    return rows
+
+
+def test_knob_summary_judges_each_setting_against_the_most_conservative():
+    """A shift of 10 sd is resolved, one of 0.1 sd with 6 runs a side is not (the Welch
+    interval then spans about +-1.3 sd); one of 10 sd but under the equivalence margin
+    is not either; an unstable run is counted and left out of the statistics."""
+    import pandas as pd
+    rng = np.random.default_rng(3)
+    rows = _knob_runs([(0.1, 0.050), (0.2, 0.0502), (0.3, 0.070)], "cfl", 20, rng)
+    rows += _knob_runs([(10, 0.050), (40, 0.030)], "coefsound", 0.3, rng)
+    rows.append({"cfl": 0.2, "coefsound": 20, "status": "unstable", "max_scour_depth": 9.0,
+                 "steps": 1, "wall_time_s": 1.0, "max_density_error_water": 0.5})
+    table = knob_summary(pd.DataFrame(rows), {"cfl": 0.3, "coefsound": 20})
+    cfl = table[table.knob == "cfl"].set_index("value")
+    assert list(cfl.verdict) == ["reference", "not resolved", "resolved"]
+    assert cfl.loc[0.2, "runs"] == 7 and cfl.loc[0.2, "unstable"] == 1
+    assert cfl.loc[0.2, "max_scour_depth_mean"] == pytest.approx(0.0502, abs=0.002)
+    assert cfl.loc[0.3, "difference_ci_low"] > 0.0
+    assert cfl.loc[0.3, "speedup_over_reference"] == pytest.approx(3.0)
+    cs = table[table.knob == "coefsound"].set_index("value")
+    # the reference of the sound speed is its largest value; cs 20 is the base
+    # setting, the runs of cfl 0.3
+    assert list(cs.index) == [10, 20, 40] and cs.loc[40, "verdict"] == "reference"
+    assert cs.loc[20, "max_scour_depth_mean"] == cfl.loc[0.3, "max_scour_depth_mean"]
+    assert cs.loc[10, "verdict"] == "resolved"
+    assert cs.loc[10, "difference_from_reference"] == pytest.approx(0.02, abs=0.003)
+    wide = knob_summary(pd.DataFrame(rows), {"cfl": 0.3, "coefsound": 20}, margin=0.05)
+    assert set(wide.verdict) == {"reference", "not resolved"}

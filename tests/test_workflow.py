@@ -165,7 +165,8 @@ convergence:
   profile_time: 0.3
   formal_order: 2.0
   scour_reach: 1.0
-  knobs: {case: [500, 0], dp_um: 25000, cfl: [0.2, 0.3], coefsound: [20]}
+  knobs: {case: [500, 0], dp_um: 25000, cfl: [0.2, 0.3], coefsound: [20],
+          base: {cfl: 0.3, coefsound: 20}}
 """
 
 
@@ -208,7 +209,14 @@ def test_convergence_target_on_a_tiny_ladder(finished):
         expected = {"monotone", "divergent"}  # divergent: no positive order solves it
     assert gci.kind[0] in expected
     assert np.isfinite(gci.uncertainty[0]) == (gci.kind[0] != "divergent")
-    assert len(pd.read_csv(res / "knobs.csv")) == 2
+    knobs = pd.read_csv(res / "knobs.csv")
+    assert len(knobs) == 2 * 2 and sorted(set(knobs.realization)) == [0, 1]
+    assert knobs.seed.nunique() == 4  # every run its own sample
+    summary = pd.read_csv(res / "knobs_summary.csv").set_index(["knob", "value"])
+    assert summary.loc[("cfl", 0.2), "verdict"] == "reference"  # the smallest CFL
+    assert summary.loc[("cfl", 0.3), "verdict"] in ("resolved", "not resolved")
+    assert summary.loc[("coefsound", 20), "cfl"] == 0.3  # varied around the base
+    assert np.all(summary.runs == 2)
     for name in ("convergence_cost_vs_error", "fig8_scour_vs_barrier_height_gci",
                  "fig9_scour_vs_apron_length_gci"):
         assert (res / "figures" / f"{name}.png").stat().st_size > 10_000

@@ -16,7 +16,7 @@ import pandas as pd
 import xarray as xr
 
 from ..output import run_parameters
-from .ensemble import t_half
+from .ensemble import t_half, welch_interval
 
 
 def apron_end(run) -> float:
@@ -239,4 +239,47 @@ def recommend(budget, budgets_core_s):
                 rows.append({"case": case, "budget_core_s": b, "dp": best.dp,
                              "k": int(best.k), "cost_core_s": best.cost_core_s,
                              "total": best.total})
+    return pd.DataFrame(rows)
+
+
+def knob_summary(runs, base, confidence=0.95, margin=0.0):
+    """The time-step and sound-speed knobs judged as ensembles: for each knob (cfl,
+    coefsound) and value, with the other knob at its base setting (base[other]: the
+    scene's), the number of runs and of unstable ones, the mean and spread of the maximum
+    scour depth, its difference from the knob's most conservative value (the smallest
+    CFL, the largest sound speed) with the Welch interval, whether that difference is
+    resolved (the interval excludes zero and the difference exceeds `margin`), and the
+    cost (steps, wall time, the speed-up over the conservative value).
+
+    `runs`: one row per run with cfl, coefsound, status, max_scour_depth, steps,
+    wall_time_s, max_density_error_water (the knob study's summary.json)."""
+    rows = []
+    for knob, other, conservative in (("cfl", "coefsound", min), ("coefsound", "cfl", max)):
+        same = runs[np.isclose(runs[other], base[other])]
+        reference = conservative(same[knob].unique())
+        ok = same[same.status == "ok"]
+        ref = ok[np.isclose(ok[knob], reference)]
+        for value, group in same.groupby(knob):
+            good = ok[np.isclose(ok[knob], value)]
+            s = good.max_scour_depth.to_numpy()
+            d, lo, hi = (welch_interval(s, ref.max_scour_depth.to_numpy(), confidence)
+                         if s.size and len(ref) else (np.nan, np.nan, np.nan))
+            if value == reference:
+                verdict = "reference"
+            elif not (np.isfinite(lo) and np.isfinite(hi)):
+                verdict = "not resolved"  # fewer than two stable runs on a side
+            else:
+                verdict = ("resolved" if (lo > 0.0 or hi < 0.0) and abs(d) > margin
+                           else "not resolved")
+            rows.append({
+                "knob": knob, "value": value, other: base[other], "runs": len(group),
+                "unstable": int((group.status != "ok").sum()),
+                "max_scour_depth_mean": s.mean() if s.size else np.nan,
+                "max_scour_depth_std": s.std(ddof=1) if s.size > 1 else np.nan,
+                "difference_from_reference": d, "difference_ci_low": lo,
+                "difference_ci_high": hi, "verdict": verdict,
+                "max_density_error_water": good.max_density_error_water.max(),
+                "steps_mean": good.steps.mean(), "wall_time_s_mean": good.wall_time_s.mean(),
+                "speedup_over_reference": ref.wall_time_s.mean() / good.wall_time_s.mean(),
+            })
     return pd.DataFrame(rows)

@@ -209,11 +209,24 @@ def ladder_runs():
 
 
 def knob_runs():
+    """(case, dp_um, cfl x 100, coefsound, realization) of the knob study: each knob's
+    values with the other knob at its base setting (the scene's), K realizations each."""
     k = config["convergence"]["knobs"]
     case = case_name(*k["case"])
-    runs = [(case, k["dp_um"], int(round(c * 100)), 20) for c in k["cfl"]]
-    runs += [(case, k["dp_um"], 20, int(s)) for s in k["coefsound"] if int(s) != 20]
-    return runs
+    base_cfl, base_cs = int(round(k["base"]["cfl"] * 100)), int(k["base"]["coefsound"])
+    settings = [(int(round(c * 100)), base_cs) for c in k["cfl"]]
+    settings += [(base_cfl, int(s)) for s in k["coefsound"]]
+    settings = list(dict.fromkeys(settings))  # the base setting once
+    return [(case, k["dp_um"], c, s, r) for c, s in settings
+            for r in range(config["convergence"]["realizations"])]
+
+
+def knob_sets(wildcards):
+    """--set arguments of one knob run: its case, knobs and realization's seed."""
+    name = f"{wildcards.case}_dp{wildcards.dp_um}_cfl{wildcards.cfl}_cs{wildcards.cs}"
+    return case_sets(wildcards) + [
+        f"physics.cfl={int(wildcards.cfl) / 100}", f"physics.coefsound={wildcards.cs}",
+        f"realization.seed={realization_seed(name, wildcards.realization)}"]
 
 
 def case_sets(wildcards):

@@ -28,17 +28,17 @@ rule ladder_run:
 
 
 rule knob_run:
-    """One setting of the time-step safety factor (CFL x 100) and sound-speed factor."""
+    """One realization of one setting of the time-step safety factor (CFL x 100) and the
+    sound-speed factor."""
     input:
         **SCENE_INPUTS,
     output:
-        "results/convergence/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}/summary.json",
+        "results/convergence/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}/r{realization}/summary.json",
     params:
         scene=config["scene"],
         dp=lambda w: int(w.dp_um) / 1e6,
         t_end=config["t_end"],
-        overrides=lambda w: case_sets(w)
-        + [f"physics.cfl={int(w.cfl) / 100}", f"physics.coefsound={w.cs}"],
+        overrides=knob_sets,
         numba_cache=config["numba_cache_dir"],
     threads: 1
     resources:
@@ -47,33 +47,29 @@ rule knob_run:
     conda:
         "../envs/sph.yaml"
     log:
-        "results/logs/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}.log",
+        "results/logs/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}_r{realization}.log",
     benchmark:
-        "results/benchmarks/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}.tsv"
+        "results/benchmarks/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}_r{realization}.tsv"
     script:
         "../scripts/knob.py"
 
 
 rule convergence_tables:
     """Ladder tables (per run and per level), observed order and GCI beside the ensemble
-    spread, the (dp, K) budget table, knob table, cost-against-uncertainty figure."""
+    spread, the (dp, K) budget table, cost-against-uncertainty figure."""
     input:
         ladder=[f"results/convergence/ladder/{c}_dp{d}/r{r}/run.nc"
                 for c, d, r in ladder_runs()],
-        knobs=[f"results/convergence/knobs/{c}_dp{d}_cfl{f}_cs{s}/summary.json"
-               for c, d, f, s in knob_runs()],
     output:
         netcdf="results/convergence.nc",
         ladder="results/convergence.csv",
         levels="results/convergence_levels.csv",
         gci="results/convergence_gci.csv",
         budget="results/convergence_budget.csv",
-        knobs="results/knobs.csv",
         figure=report("results/figures/convergence_cost_vs_error.png",
                       caption="../report/convergence.rst", category="Speed and accuracy"),
     params:
         ladder=ladder_runs(),
-        knobs=knob_runs(),
         profile_time=config["convergence"]["profile_time"],
         formal_order=config["convergence"]["formal_order"],
         scour_reach=config["convergence"]["scour_reach"],
@@ -86,6 +82,36 @@ rule convergence_tables:
         "results/benchmarks/convergence.tsv"
     script:
         "../scripts/convergence.py"
+
+
+rule knob_tables:
+    """The knob study's tables: one row per run, and per setting its ensemble against
+    the knob's most conservative setting (the difference resolved or not) and its cost."""
+    input:
+        [f"results/convergence/knobs/{c}_dp{d}_cfl{f}_cs{s}/r{r}/summary.json"
+         for c, d, f, s, r in knob_runs()],
+    output:
+        runs="results/knobs.csv",
+        summary="results/knobs_summary.csv",
+    params:
+        knobs=knob_runs(),
+        base=config["convergence"]["knobs"]["base"],
+        confidence=config["confidence"],
+        margin=config["equivalence_margin"],
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/knob_tables.log",
+    benchmark:
+        "results/benchmarks/knob_tables.tsv"
+    script:
+        "../scripts/knob_tables.py"
+
+
+rule knobs:
+    """Target: snakemake --cores 2 knobs (the time-step and sound-speed knobs only)"""
+    input:
+        rules.knob_tables.output,
 
 
 rule figures_with_uncertainty:
@@ -113,4 +139,5 @@ rule convergence:
     """Target: snakemake --cores 2 convergence"""
     input:
         rules.convergence_tables.output,
+        rules.knob_tables.output,
         rules.figures_with_uncertainty.output,

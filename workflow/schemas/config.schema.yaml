@@ -72,7 +72,14 @@ properties:
           dp_um: {type: integer, minimum: 500}
           cfl: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.4}}
           coefsound: {type: array, items: {type: number, exclusiveMinimum: 0}}
-        required: [case, dp_um, cfl, coefsound]
+          base:
+            type: object
+            properties:
+              cfl: {type: number, exclusiveMinimum: 0, maximum: 0.4}
+              coefsound: {type: number, exclusiveMinimum: 0}
+            required: [cfl, coefsound]
+            additionalProperties: false
+        required: [case, dp_um, cfl, coefsound, base]
     required: [cases, realizations, dp_um, profile_time, formal_order, scour_reach, knobs]
 required: [scene, grid, dp, t_end, output_interval, analysis_window, realizations, instants,
            figure_of_merit, figure_of_merit_instant, confidence, equivalence_margin, claims, refine, profile_time,

@@ -1,12 +1,9 @@
-"""Snakemake script: resolution ladder + knobs -> tables, convergence.nc and a figure."""
-
-import json
+"""Snakemake script: resolution ladder -> tables, convergence.nc and a figure."""
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from solver.analysis.convergence import (  # noqa: E402
@@ -42,11 +39,6 @@ ds.attrs.update(Conventions="CF-1.8", title="resolution ladder of the study case
                 "(ensemble means over the realizations of each level)",
                 gci=gci.to_json(orient="records"))
 ds.to_netcdf(sm.output.netcdf)
-rows = []
-for (case, _, _, _), path in zip(sm.params.knobs, sm.input.knobs, strict=True):
-    with open(path) as f:
-        rows.append({"case": case, **json.load(f)})
-pd.DataFrame(rows).to_csv(sm.output.knobs, index=False)
 fig, ax = plt.subplots(figsize=(6, 4))
 for (case, dp), group in budget.groupby(["case", "dp"]):
     ax.loglog(group.cost_core_s / 3600, group.total * 1000, "o-", ms=3,

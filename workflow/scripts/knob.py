@@ -1,6 +1,6 @@
-"""Snakemake script: one knob setting -> summary.json. A setting the solver stops with
-its StabilityError is a result of the knob study (status 'unstable' and the reason),
-not a failed job."""
+"""Snakemake script: one realization of one knob setting -> summary.json. A setting
+the solver stops with its StabilityError is a result of the knob study (status
+'unstable' and the reason), not a failed job."""
 
 import json
 import os
@@ -24,6 +24,7 @@ except StabilityError as exc:
 sim, scene, series = run.sim, run.scene, run.recorder.series
 summary = {
     "cfl": scene.get("physics.cfl"), "coefsound": scene.get("physics.coefsound"),
+    "seed": scene.get("realization.seed"),
     "dp": sim.model.dp, "status": status, "reason": reason, "t_reached": sim.t,
     "steps": sim.steps, "wall_time_s": sim.wall_time_s, "max_mach": sim.max_mach,
     "max_scour_depth": float(np.max(series["max_scour_depth"])),
