@@ -189,3 +189,27 @@ def test_claims_refuted_and_not_resolved():
     assert _verdicts(table, "the maximum scour occurs") == ["refuted"]
     noisy = claims_table(study(means, 0.02, 2, seed=2), margin=0.0005)
     assert set(noisy.verdict) == {"not resolved"}
+
+
+def test_pairwise_differences_alone_do_not_resolve_the_optimum():
+    """K = 3: the best case nearly without spread, six rivals each 5 standard errors
+    worse with a wide spread. Every Welch test rejects at 95 % (t = 5 at ~2 dof: p ~
+    0.04), yet each rival's mean has a ~2 % chance to lie under the best's (the t tail at
+    2 dof), so together ~10 %: the best is the least in under 95 % of the draws, and the
+    optimum is not resolved, saying why."""
+    means = np.full((len(L), len(H)), 0.100)  # the other cases far off
+    ds = study(means, 0.001, 3)
+    base = np.array([-1.0, 0.0, 1.0])  # sample sd 1
+    ds.max_scour_depth.loc[0.75, 0.025] = 0.048 + 1e-5 * base
+    for H_rival in (0.0, 0.05, 0.075, 0.1):
+        ds.max_scour_depth.loc[0.75, H_rival] = 0.048 + 5 * 0.002 / np.sqrt(3) + 0.002 * base
+    for L_rival in (0.25, 0.5):
+        ds.max_scour_depth.loc[L_rival, 0.025] = 0.048 + 5 * 0.002 / np.sqrt(3) + 0.002 * base
+    best = optimum(ds)
+    assert (best["apron_length"], best["barrier_height"]) == (0.75, 0.025)
+    assert len(best["indistinguishable"]) == 1  # every pairwise test resolves
+    p_best = next(c["probability"] for c in best["probability_least"]
+                  if (c["apron_length"], c["barrier_height"]) == (0.75, 0.025))
+    assert 0.80 < p_best < 0.95  # six rivals at ~2 % each
+    assert not best["resolved"]
+    assert "least in only" in best["statement"] and "95 % needed" in best["statement"]

@@ -131,7 +131,9 @@ def optimum(ds, name="max_scour_depth", instant=None, confidence=0.95, margin=0.
     """The least case by the ensemble mean of a figure of merit, with its confidence:
     the probability that each case is the least (ensemble.probability_least) and the
     cases not distinguishable from it at `confidence` (Welch's t-test) or closer to it
-    than `margin`. `resolved` is true only when that set is the best case alone."""
+    than `margin`. `resolved` is true only when that set is the best case alone and the
+    best case is the least in at least `confidence` of the draws: fourteen pairwise tests
+    can each pass while together they leave another case a fair chance of being least."""
     values = figure_of_merit(ds, name, instant)
     samples = case_samples(values)
     table = case_table(ds, name, instant, confidence).dropna(subset=["mean"])
@@ -152,7 +154,7 @@ def optimum(ds, name="max_scour_depth", instant=None, confidence=0.95, margin=0.
         "value": float(row["mean"]), "value_std": _finite(row["std"]),
         "value_ci": [_finite(row["ci_low"]), _finite(row["ci_high"])],
         "realizations": k, "confidence": confidence, "equivalence_margin": margin,
-        "resolved": len(same) == 1,
+        "resolved": len(same) == 1 and (prob[(L, H)] or 0.0) >= confidence,
         "probability_least": [
             {"apron_length": a, "barrier_height": b, "ratio_L_over_H": _ratio(a, b),
              "probability": p}
@@ -186,10 +188,18 @@ def optimum_statement(best) -> str:
     if best["realizations"] < 2:
         return (f"least {best['figure_of_merit']}: {label} (one realization per case: "
                 f"no spread measured, the ranking is not resolved)")
+    pct = f"{best['confidence'] * 100:g} %"
     if best["resolved"]:
-        return (f"least {best['figure_of_merit']}: {label}, resolved at "
-                f"{best['confidence'] * 100:g} % from every other case")
+        return (f"least {best['figure_of_merit']}: {label}, resolved at {pct} from every "
+                f"other case")
     others = len(best["indistinguishable"]) - 1
+    if others == 0:
+        least = next(c["probability"] for c in best["probability_least"]
+                     if (c["apron_length"], c["barrier_height"])
+                     == (best["apron_length"], best["barrier_height"]))
+        return (f"not resolved: {label} has the least ensemble mean and differs from every "
+                f"other case at {pct}, but is the least in only {least * 100:.0f} % of "
+                f"the draws of the case means ({pct} needed)")
     return (f"not resolved: {label} has the least ensemble mean, but {others} other "
             f"case(s) are not distinguishable from it at {best['confidence'] * 100:g} %")
 
