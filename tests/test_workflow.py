@@ -220,6 +220,7 @@ def test_convergence_target_on_a_tiny_ladder(finished):
     assert summary.loc[("cfl", 0.3), "verdict"] in ("resolved", "not resolved")
     assert summary.loc[("coefsound", 20), "cfl"] == 0.3  # varied around the base
     assert np.all(summary.runs == 2)
+    assert np.all(np.isfinite(summary.density_error_water_p999))
     for name in ("convergence_cost_vs_error", "fig8_scour_vs_barrier_height_gci",
                  "fig9_scour_vs_apron_length_gci"):
         assert (res / "figures" / f"{name}.png").stat().st_size > 10_000

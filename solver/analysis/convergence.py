@@ -248,8 +248,9 @@ def knob_summary(runs, base, confidence=0.95, margin=0.0):
     scene's), the number of runs and of unstable ones, the mean and spread of the maximum
     scour depth, its difference from the knob's most conservative value (the smallest
     CFL, the largest sound speed) with the Welch interval, whether that difference is
-    resolved (the interval excludes zero and the difference exceeds `margin`), and the
-    cost (steps, wall time, the speed-up over the conservative value).
+    resolved (the interval excludes zero and the difference exceeds `margin`), the
+    water's largest and 99.9th-percentile density errors, and the cost (steps, wall
+    time, the speed-up over the conservative value).
 
     `runs`: one row per run with cfl, coefsound, status, max_scour_depth, steps,
     wall_time_s, max_density_error_water (the knob study's summary.json)."""
@@ -279,6 +280,10 @@ def knob_summary(runs, base, confidence=0.95, margin=0.0):
                 "difference_from_reference": d, "difference_ci_low": lo,
                 "difference_ci_high": hi, "verdict": verdict,
                 "max_density_error_water": good.max_density_error_water.max(),
+                # the bulk's (99.9th percentile): the figure a knob degrades first
+                "density_error_water_p999": (good.density_error_water_p999.max()
+                                             if "density_error_water_p999" in good
+                                             else np.nan),
                 "steps_mean": good.steps.mean(), "wall_time_s_mean": good.wall_time_s.mean(),
                 "speedup_over_reference": ref.wall_time_s.mean() / good.wall_time_s.mean(),
             })
