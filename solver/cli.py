@@ -6,6 +6,7 @@ import logging
 import math
 import os
 import resource
+import signal
 import statistics
 import sys
 import time
@@ -225,6 +226,11 @@ def positive_float(text):
 
 def main(argv=None):
     args = parser().parse_args(argv)
+    from .run import request_stop
+
+    # Ctrl-C and SIGTERM stop a run even where a compilation swallows the interrupt
+    signal.signal(signal.SIGINT, request_stop)
+    signal.signal(signal.SIGTERM, request_stop)
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO,
                         format="%(levelname)s: %(message)s" if args.quiet else "%(message)s")
     logging.captureWarnings(True)  # the solver's warnings through logging, not the bar

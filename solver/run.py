@@ -30,6 +30,20 @@ log = logging.getLogger(__name__)
 
 RESULT_FILES = ("run.nc", "scene.resolved.yaml", "particles", "particles.pvd")
 ORPHAN_GRACE_S = 30  # s a job whose workflow is gone may take to stop cleanly
+# set by an interrupt (Ctrl-C, SIGTERM, the orphan watchdog); the time loop checks it at
+# every step, so an interrupt that a compilation in progress swallowed still stops the run
+_stop_requested = threading.Event()
+
+
+def request_stop(signum=None, frame=None):
+    """Signal handler: stop the run, now (KeyboardInterrupt) and, should that be
+    swallowed, at the next time step."""
+    _stop_requested.set()
+    raise KeyboardInterrupt(f"signal {signum}" if signum is not None else "stop requested")
+
+
+def stop_requested() -> bool:
+    return _stop_requested.is_set()
 EXIT_ORPHANED = 130
 
 
@@ -61,7 +75,8 @@ class Run:
 
         interval = self.output_interval if every is None else every
         with logging_redirect_tqdm():
-            self.sim.run(self.t_end, interval, on_output=hook, progress=progress)
+            self.sim.run(self.t_end, interval, on_output=hook, progress=progress,
+                         stop=stop_requested)
         return self
 
 
@@ -147,7 +162,8 @@ def configure_job(log_path, threads=None):
     logging.captureWarnings(True)
     if threads is not None:
         numba.set_num_threads(threads)
-    signal.signal(signal.SIGTERM, _interrupt)
+    signal.signal(signal.SIGTERM, request_stop)
+    signal.signal(signal.SIGINT, request_stop)  # _thread.interrupt_main() calls it too
     parent = os.getppid()
 
     def watch():
@@ -157,16 +173,13 @@ def configure_job(log_path, threads=None):
         # interrupt the main thread until it stops: a compilation in progress may hold
         # it, or swallow one interrupt; past a grace period, leave at once (a run.nc only
         # ever appears by a final rename, so nothing that looks complete is left)
+        _stop_requested.set()
         for _ in range(ORPHAN_GRACE_S):
             _thread.interrupt_main()
             time.sleep(1.0)
         os._exit(EXIT_ORPHANED)
 
     threading.Thread(target=watch, daemon=True).start()
-
-
-def _interrupt(signum, frame):
-    raise KeyboardInterrupt(f"signal {signum}")
 
 
 def check(scene_name, overrides=(), dp=None, t_end=None) -> str:

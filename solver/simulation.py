@@ -229,8 +229,9 @@ class Simulation:
                           f"{self.t:.4f} s: raise physics.coefsound", RuntimeWarning, stacklevel=2)
 
     # -- the run --------------------------------------------------------------
-    def run(self, t_end, output_interval, on_output=None, progress=True):
-        """Run to t_end, calling on_output(self) at t = 0 and every output_interval."""
+    def run(self, t_end, output_interval, on_output=None, progress=True, stop=None):
+        """Run to t_end, calling on_output(self) at t = 0 and every output_interval;
+        stop(): checked at every step, True ends the run with KeyboardInterrupt."""
         n_out = int(round(t_end / output_interval))
         # rounded so that output times are the decimal instants users select by (1.2, ...)
         instants = [round(k * output_interval, 10) for k in range(n_out + 1)]
@@ -251,6 +252,8 @@ class Simulation:
         try:
             for target in instants[1:]:
                 while self.t < target - 1e-12:
+                    if stop is not None and stop():
+                        raise KeyboardInterrupt("stop requested")
                     dt = self.step(dt_cap=target - self.t)
                     bar.update(dt)
                     if self.steps % 50 == 0:

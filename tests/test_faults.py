@@ -188,3 +188,27 @@ def test_a_truncated_run_is_refused_and_removed(tmp_path):
     with pytest.raises(InputError, match="unreadable run"):
         gather([(0, src, None)], (0.0, 0.05))
     assert not src.exists()  # so that the workflow computes it again
+
+
+def test_a_swallowed_interrupt_still_stops_the_run(monkeypatch):
+    """An interrupt whose KeyboardInterrupt was caught on the way (a compilation in
+    progress can swallow it) still stops the run at its next step: the handler leaves a
+    flag that the time loop checks; without it the run goes on to t_end."""
+    import threading
+
+    from solver import run as run_module
+
+    monkeypatch.setattr(run_module, "_stop_requested", threading.Event())
+    with pytest.raises(KeyboardInterrupt):
+        try:
+            run_module.request_stop()
+        except KeyboardInterrupt:  # swallowed, as by a compilation
+            pass
+        run = run_module.start("dam_break_ko", ["time.output_interval=0.01"], dp=0.02,
+                               t_end=0.05)
+        run.advance()
+    assert run.sim.steps == 0
+    run_module._stop_requested.clear()
+    run = run_module.start("dam_break_ko", ["time.output_interval=0.01"], dp=0.02, t_end=0.05)
+    run.advance()  # the companion: no request, the run reaches t_end
+    assert run.sim.t == pytest.approx(0.05) and run.sim.steps > 0
