@@ -30,6 +30,7 @@ log = logging.getLogger(__name__)
 
 RESULT_FILES = ("run.nc", "scene.resolved.yaml", "particles", "particles.pvd")
 ORPHAN_GRACE_S = 30  # s a job whose workflow is gone may take to stop cleanly
+EXIT_ORPHANED = 130
 # set by an interrupt (Ctrl-C, SIGTERM, the orphan watchdog); the time loop checks it at
 # every step, so an interrupt that a compilation in progress swallowed still stops the run
 _stop_requested = threading.Event()
@@ -44,7 +45,6 @@ def request_stop(signum=None, frame=None):
 
 def stop_requested() -> bool:
     return _stop_requested.is_set()
-EXIT_ORPHANED = 130
 
 
 @dataclass

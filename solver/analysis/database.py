@@ -201,7 +201,7 @@ def optimum_statement(best) -> str:
                 f"other case at {pct}, but is the least in only {least * 100:.0f} % of "
                 f"the draws of the case means ({pct} needed)")
     return (f"not resolved: {label} has the least ensemble mean, but {others} other "
-            f"case(s) are not distinguishable from it at {best['confidence'] * 100:g} %")
+            f"case(s) are not distinguishable from it at {pct}")
 
 
 def parse_where(text: str) -> dict:
