@@ -212,6 +212,7 @@ def test_knob_summary_judges_each_setting_against_the_most_conservative():
     cfl = table[table.knob == "cfl"].set_index("value")
     assert list(cfl.verdict) == ["reference", "not resolved", "resolved"]
     assert cfl.loc[0.2, "runs"] == 7 and cfl.loc[0.2, "unstable"] == 1
+    # six samples of sd 2 mm: the mean's standard error is 0.8 mm, 2 mm is 2.5 of it
     assert cfl.loc[0.2, "max_scour_depth_mean"] == pytest.approx(0.0502, abs=0.002)
     assert cfl.loc[0.3, "difference_ci_low"] > 0.0
     assert cfl.loc[0.3, "speedup_over_reference"] == pytest.approx(3.0)
@@ -221,6 +222,7 @@ def test_knob_summary_judges_each_setting_against_the_most_conservative():
     assert list(cs.index) == [10, 20, 40] and cs.loc[40, "verdict"] == "reference"
     assert cs.loc[20, "max_scour_depth_mean"] == cfl.loc[0.3, "max_scour_depth_mean"]
     assert cs.loc[10, "verdict"] == "resolved"
+    # a difference of two such means: standard error 1.2 mm, 3 mm is 2.6 of it
     assert cs.loc[10, "difference_from_reference"] == pytest.approx(0.02, abs=0.003)
     wide = knob_summary(pd.DataFrame(rows), {"cfl": 0.3, "coefsound": 20}, margin=0.05)
     assert set(wide.verdict) == {"reference", "not resolved"}
