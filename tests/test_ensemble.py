@@ -208,8 +208,6 @@ def test_pairwise_differences_alone_do_not_resolve_the_optimum():
     best = optimum(ds)
     assert (best["apron_length"], best["barrier_height"]) == (0.75, 0.025)
     assert len(best["indistinguishable"]) == 1  # every pairwise test resolves
-    p_best = next(c["probability"] for c in best["probability_least"]
-                  if (c["apron_length"], c["barrier_height"]) == (0.75, 0.025))
-    assert 0.80 < p_best < 0.95  # six rivals at ~2 % each
+    assert 0.80 < best["probability"] < 0.95  # six rivals at ~2 % each
     assert not best["resolved"]
     assert "least in only" in best["statement"] and "95 % needed" in best["statement"]

@@ -109,10 +109,7 @@ def test_optimum_is_the_least_ensemble_mean(finished):
     assert len(prob) == 4 and sum(prob) == pytest.approx(1.0)
     same = {(c["apron_length"], c["barrier_height"]) for c in best["indistinguishable"]}
     assert (best["apron_length"], best["barrier_height"]) in same
-    p_best = next(c["probability"] for c in best["probability_least"]
-                  if (c["apron_length"], c["barrier_height"])
-                  == (best["apron_length"], best["barrier_height"]))
-    assert best["resolved"] == (len(same) == 1 and p_best >= best["confidence"])
+    assert best["resolved"] == (len(same) == 1 and best["probability"] >= best["confidence"])
     if best["barrier_height"] > 0:
         assert best["ratio_L_over_H"] == pytest.approx(best["apron_length"]
                                                        / best["barrier_height"])

@@ -154,6 +154,8 @@ def optimum(ds, name="max_scour_depth", instant=None, confidence=0.95, margin=0.
         "value": float(row["mean"]), "value_std": _finite(row["std"]),
         "value_ci": [_finite(row["ci_low"]), _finite(row["ci_high"])],
         "realizations": k, "confidence": confidence, "equivalence_margin": margin,
+        # the chance that this case is the least, from the draws of the case means
+        "probability": prob[(L, H)],
         "resolved": len(same) == 1 and (prob[(L, H)] or 0.0) >= confidence,
         "probability_least": [
             {"apron_length": a, "barrier_height": b, "ratio_L_over_H": _ratio(a, b),
@@ -194,11 +196,9 @@ def optimum_statement(best) -> str:
                 f"other case")
     others = len(best["indistinguishable"]) - 1
     if others == 0:
-        least = next(c["probability"] for c in best["probability_least"]
-                     if (c["apron_length"], c["barrier_height"])
-                     == (best["apron_length"], best["barrier_height"]))
         return (f"not resolved: {label} has the least ensemble mean and differs from every "
-                f"other case at {pct}, but is the least in only {least * 100:.0f} % of "
+                f"other case at {pct}, but is the least in only "
+                f"{best['probability'] * 100:.0f} % of "
                 f"the draws of the case means ({pct} needed)")
     return (f"not resolved: {label} has the least ensemble mean, but {others} other "
             f"case(s) are not distinguishable from it at {pct}")
