@@ -92,6 +92,7 @@ def build_model(values) -> Model:
         else:
             yield_slope, yield_intercept = tan_phi, sed["cohesion"]
         saturated = has_water(values)
+        rho_buoyant = rho_s - rho_w if saturated else rho_s
         rheology = RheologyParams(
             yield_slope=yield_slope, yield_intercept=yield_intercept, mu_bingham=mu_b,
             mu0=mu0, mu_water=mu_w,
@@ -100,9 +101,11 @@ def build_model(values) -> Model:
             rigid_unyielded=rigid,
             tan_phi=tan_phi,
             cohesion=sed["cohesion"],
-            rho_buoyant=rho_s - rho_w if saturated else rho_s,
+            rho_buoyant=rho_buoyant,
             critical_stress=critical_stress(sed, rho_w, mu_w, abs(g)) if saturated else 0.0,
             rest_speed=sed["rest_speed"], hold_ratio=sed["hold_ratio"],
+            stopping_deceleration=(tan_phi * abs(g) * rho_buoyant / rho_s
+                                   if sed["stopping"] == "coulomb" else 0.0),
             surface_smoothing=sed["surface_smoothing"], shear_height=sed["shear_height"],
             roughness=sed["roughness_factor"] * sed["grain_diameter"],
             von_karman=ph["von_karman"])

@@ -35,6 +35,8 @@ class RheologyParams(NamedTuple):
     critical_stress: float  # Shields critical bed shear stress of a surface grain, Pa
     rest_speed: float  # m/s, below which a released particle may be held again
     hold_ratio: float  # drive / strength below which a released particle may be held
+    # m/s2, Coulomb deceleration of a stopping particle (solver/yielding.py); 0: none
+    stopping_deceleration: float
     surface_smoothing: float  # m, half-width of the bed-surface smoothing
     shear_height: float  # m, z_ref of the wall-law bed shear stress
     roughness: float  # m, Nikuradse k_s of the bed

@@ -141,6 +141,9 @@ SCHEMA = {
         # this speed (m/s) and with the flow's drive below hold_ratio of its strength
         "rest_speed": _pos(0.005, hi=1.0),
         "hold_ratio": _pos(0.25, hi=1.0),
+        # a released bed particle that only its speed keeps from being held is slowed by
+        # the Coulomb friction of its buoyant weight (coulomb) or left to the viscosity
+        "stopping": Param("choice", "coulomb", choices=("coulomb", "none")),
     },
     "bed": {
         "grid": Param("interval", None, optional=True),

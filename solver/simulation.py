@@ -98,13 +98,28 @@ class Simulation:
 
     def _column_floors(self):
         """The solid level under every column: the bottom of its lowest fluid particle at
-        t = 0 (floor, apron or barrier top); +inf where a column holds no fluid."""
+        t = 0 (floor, apron or barrier top). A column with no fluid at t = 0 whose solid
+        top (its highest boundary particle inside the tank) is the tank's floor, the
+        lowest level any fluid starts on (a dry floor beyond a dry bed), gets that top,
+        so that sediment running out onto it is still bed; other columns stay walls
+        (+inf): the side walls, and solids that rise above the floor (an apron the bed
+        abuts, a barrier)."""
         p, dp = self.p, self.model.dp
+
+        def columns_of(mask):
+            return np.clip(((p.x[mask] - self.column_x0) / dp).astype(np.int64), 0,
+                           self.n_columns - 1)
+
         floor = np.full(self.n_columns, np.inf)
-        fluid = p.is_fluid
-        cols = np.clip(((p.x[fluid] - self.column_x0) / dp).astype(np.int64), 0,
-                       self.n_columns - 1)
-        np.minimum.at(floor, cols, p.z[fluid] - 0.5 * dp)
+        np.minimum.at(floor, columns_of(p.is_fluid), p.z[p.is_fluid] - 0.5 * dp)
+        inside = ~p.is_fluid & (p.x > self.column_x0) & \
+            (p.x < self.column_x0 + self.values["tank"]["length"])
+        solid_top = np.full(self.n_columns, np.inf)
+        solid_top[np.unique(columns_of(inside))] = -np.inf
+        np.maximum.at(solid_top, columns_of(inside), p.z[inside] + 0.5 * dp)
+        lowest = floor.min()
+        dry_floor = np.isinf(floor) & (np.abs(solid_top - lowest) < 0.5 * dp)
+        floor[dry_floor] = solid_top[dry_floor]
         return floor
 
     def evaluate(self):
@@ -128,9 +143,10 @@ class Simulation:
             t = self._lap("skeleton", t)
             if rp.rigid_unyielded:
                 col = self.columns
-                update_holds(p.x, p.z, p.vx, p.vz, p.mass, p.phase, p.is_fluid, p.cv,
-                             SEDIMENT, self.column_x0, m.dp, col["surface"], col["repose"],
-                             col["tau_b"], rp, p.frozen, self.hold_tally)
+                update_holds(p.x, p.z, p.vx, p.vz, p.ax, p.az, p.mass, p.phase, p.is_fluid,
+                             p.cv, SEDIMENT, self.column_x0, m.dp, col["surface"],
+                             col["slope"], col["repose"], col["tau_b"], rp, p.frozen,
+                             self.hold_tally)
             sediment_viscosity(p.gxx, p.gxz, p.gzx, p.gzz, p.cv, p.p_eff, p.phase,
                                p.is_fluid, SEDIMENT, rp, p.mu, p.gamma_dot)
             self._lap("rheology", t)

@@ -13,6 +13,15 @@ it is slow (|u| < sediment.rest_speed), no face is in excess there and the flow'
 has fallen below sediment.hold_ratio of its strength: release and hold thresholds
 differ, so a particle at the threshold does not flicker. Holding a particle removes its
 momentum m u (at most m rest_speed); the removed momentum and energy are tallied.
+
+A released bed particle that no flow drives (drive below hold_ratio of its strength)
+and that slides on grains or a floor the friction angle holds (no face in excess there,
+or a smoothed bed gentler than phi) is stopping. It is decelerated by the Coulomb
+friction of its buoyant weight, tan(phi) cos(theta) g rho'/rho on a bed sloping at
+theta, against its velocity (sediment.stopping = coulomb), until it is slow enough to
+be held. A face steeper than phi is not braked: it fails. The regularised
+viscosity alone cannot stop it: below tau_y / mu0 its stress is mu0 gdot, less than the
+yield stress, and it creeps.
 """
 
 import math
@@ -38,9 +47,10 @@ def drive_ratio(tau_b, depth_top, yp):
 
 
 @njit(cache=True)
-def update_holds(x, z, vx, vz, mass, phase, is_fluid, cv, sed_phase, x_lo, dp, surface,
-                 repose, tau_b, yp, frozen, tally):
-    """One pass of the hold/release state machine of the module docstring."""
+def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_lo, dp,
+                 surface, slope, repose, tau_b, yp, frozen, tally):
+    """One pass of the hold/release state machine of the module docstring; adds the
+    Coulomb deceleration of stopping particles to (ax, az)."""
     ncol = surface.shape[0]
     rest2 = yp.rest_speed * yp.rest_speed
     for a in range(x.shape[0]):
@@ -54,14 +64,25 @@ def update_holds(x, z, vx, vz, mass, phase, is_fluid, cv, sed_phase, x_lo, dp, s
                 tally[RELEASES] += 1.0
             continue
         ratio = drive_ratio(tau_b[c], max(z_s - z[a] - 0.5 * dp, 0.0), yp)
-        excess = z[a] - 0.5 * dp > repose[c]
+        # on a face steeper than phi: wholly above the repose surface, where the bed
+        # smoothed over a fixed width is steeper than phi too (a grain one particle
+        # high on a flat floor is above the lattice's repose surface, but the floor
+        # holds it)
+        excess = z[a] - 0.5 * dp > repose[c] and abs(slope[c]) > yp.tan_phi
         if frozen[a]:
             if ratio > 1.0 or excess:
                 frozen[a] = False
                 tally[RELEASES] += 1.0
         else:
             speed2 = vx[a] * vx[a] + vz[a] * vz[a]
-            if ratio < yp.hold_ratio and not excess and speed2 < rest2:
+            stopping = ratio < yp.hold_ratio and not excess
+            if stopping and speed2 >= rest2:
+                # the normal load on a bed sloping at slope[c] is cos(theta) of the weight
+                brake = yp.stopping_deceleration / math.sqrt(
+                    speed2 * (1.0 + slope[c] * slope[c]))
+                ax[a] -= brake * vx[a]
+                az[a] -= brake * vz[a]
+            elif stopping:
                 frozen[a] = True
                 tally[HOLDS] += 1.0
                 tally[REMOVED_PX] += mass[a] * vx[a]

@@ -132,7 +132,8 @@ def _params(**changes):
                 saturated=True, rigid_unyielded=True, tan_phi=math.tan(math.radians(31.0)),
                 cohesion=0.0, rho_buoyant=324.0, critical_stress=tau_c, rest_speed=0.01,
                 hold_ratio=0.5, surface_smoothing=0.02, shear_height=0.02,
-                roughness=2.5 * 0.0035, von_karman=0.41)
+                roughness=2.5 * 0.0035, von_karman=0.41,
+                stopping_deceleration=math.tan(math.radians(31.0)) * 9.81 * 324.0 / 1324.0)
     base.update(changes)
     return RheologyParams(**base)
 
@@ -274,26 +275,32 @@ def test_bed_shear_stress_of_a_log_law_flow_is_rho_u_star_squared(dp):
     assert np.all(cols[2] == 0.0)
 
 
-def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01):
-    """update_holds on one bed particle whose top lies depth_top below the surface."""
-    rp = _params()
+def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01,
+               slope=None, rp=None):
+    """update_holds on one bed particle whose top lies depth_top below the surface;
+    excess puts it wholly above the repose surface, on a face sloping at `slope`
+    (default: 1.0, steeper than phi, with excess; 0 without)."""
+    rp = rp or _params()
     surface = np.array([0.1])
     z = np.array([0.1 - depth_top - 0.5 * dp])
     repose = np.array([z[0] - 0.5 * dp - (dp if excess else -dp)])
+    if slope is None:
+        slope = 1.0 if excess else 0.0
     frozen = np.array([held])
     vx = np.array([speed])
     tally = np.zeros(TALLY_SIZE)
-    update_holds(np.array([0.005]), z, vx, np.zeros(1), np.array([0.13]),
+    ax = np.zeros(1)
+    update_holds(np.array([0.005]), z, vx, np.zeros(1), ax, np.zeros(1), np.array([0.13]),
                  np.ones(1, np.int32), np.ones(1, np.bool_), np.ones(1), 1, 0.0, dp, surface,
-                 repose, np.array([tau_b]), rp, frozen, tally)
-    return frozen[0], vx[0], tally, rp
+                 np.array([slope]), repose, np.array([tau_b]), rp, frozen, tally)
+    return frozen[0], vx[0], tally, rp, ax[0]
 
 
 def test_a_surface_grain_lets_go_at_the_critical_shields_stress():
     """Held surface grain: stays below tau_c, released just above it (+-10 %)."""
     tau_c = _params().critical_stress
     assert _one_grain(0.9 * tau_c)[0]
-    held, _, tally, _ = _one_grain(1.1 * tau_c)
+    held, _, tally, _, _ = _one_grain(1.1 * tau_c)
     assert not held and tally[RELEASES] == 1
 
 
@@ -310,6 +317,36 @@ def test_a_buried_grain_needs_the_overburden_s_friction_too():
 def test_a_grain_above_the_repose_surface_lets_go_without_flow():
     assert not _one_grain(0.0, excess=True)[0]
     assert _one_grain(0.0, excess=False)[0]
+    # above the lattice's repose surface but on a bed that, smoothed over its fixed
+    # width, is gentler than phi (a grain one particle high on a flat floor): held
+    assert _one_grain(0.0, excess=True, slope=0.5)[0]
+
+
+@pytest.mark.parametrize("slope", [0.0, 0.5])
+def test_a_sliding_grain_on_a_bed_phi_holds_feels_coulomb_friction(slope):
+    """A released grain sliding at 0.1 m/s with no flow to drive it, on a bed gentler
+    than phi: decelerated by tan(phi) cos(theta) g rho'/rho against its velocity (the
+    Coulomb friction of its buoyant weight; exact, the formula is evaluated as is)."""
+    held, vx, _, rp, ax = _one_grain(0.0, speed=0.1, held=False, slope=slope)
+    assert not held and vx == 0.1
+    expected = -math.tan(math.radians(31.0)) * 9.81 * 324.0 / 1324.0 / math.hypot(1, slope)
+    assert rp.stopping_deceleration == pytest.approx(-expected * math.hypot(1, slope))
+    assert ax == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("case", ["face", "driven", "off"])
+def test_no_friction_brake_where_the_grain_must_move(case):
+    """No brake on a face steeper than phi (it must fail), under a flow that drives the
+    grain (drive between hold_ratio and 1), nor with sediment.stopping = none."""
+    rp = _params()
+    kwargs = dict(speed=0.1, held=False)
+    if case == "face":
+        out = _one_grain(0.0, excess=True, **kwargs)
+    elif case == "driven":
+        out = _one_grain(0.7 * rp.critical_stress, **kwargs)
+    else:
+        out = _one_grain(0.0, rp=_params(stopping_deceleration=0.0), **kwargs)
+    assert not out[0] and out[4] == 0.0
 
 
 @pytest.mark.parametrize("tau_factor, speed, held_after", [
@@ -319,7 +356,7 @@ def test_a_grain_above_the_repose_surface_lets_go_without_flow():
 ])
 def test_hold_has_hysteresis(tau_factor, speed, held_after):
     rp = _params()
-    held, vx, tally, _ = _one_grain(tau_factor * rp.critical_stress, speed=speed, held=False)
+    held, vx, tally, _, _ = _one_grain(tau_factor * rp.critical_stress, speed=speed, held=False)
     assert held == held_after
     if held_after:  # the hold takes the grain's momentum, and the tally says so
         assert vx == 0.0 and tally[HOLDS] == 1

@@ -109,22 +109,28 @@ def test_dry_bed_effective_pressure_matches_the_sph_pressure_at_rest():
 
 def face_angle(p, dp, height, crest):
     """Angle (deg) of a line fitted to the sediment surface between 20 % and 80 % of
-    the slope height, right of the crest."""
+    the slope height, right of the crest, on the face itself: the columns from the
+    crest up to the first one lower than 20 % of the height (grains that ran out far
+    along the floor are not the face)."""
     top = surface_profile(p, dp, 0.6)
     xc = (np.arange(len(top)) + 0.5) * dp
-    face = (top > 0.2 * height) & (top < 0.8 * height) & (xc > crest)
+    low = np.nonzero((top <= 0.2 * height) & (xc > crest))[0]
+    toe = xc[low[0]] if len(low) else np.inf
+    face = (top > 0.2 * height) & (top < 0.8 * height) & (xc > crest) & (xc < toe)
     assert face.sum() >= 3, "too few columns on the face to fit its angle"
     return math.degrees(math.atan(-np.polyfit(xc[face], top[face], 1)[0]))
 
 
 PHI = 31.0
-# the band a failed face must come to rest in. Above phi + 2 deg: a face left steeper
-# than phi by more than the lattice's angle resolution at dp = 0.01 (one particle over
-# the 0.08 m face's 8-particle height is ~ 2 deg at 30 deg). Below phi - 7 deg: released
-# material runs out with its momentum and is held only once slow, so it may stop
-# gentler than phi, but not gentler than 26.3 deg, the slope that the weakest reading of
-# the same friction angle (the plane-strain Drucker-Prager cone, arctan(3 alpha_phi))
-# holds, less the same 2 deg of lattice resolution.
+# the band a failed face must come to rest in, at dp = 0.005 (16 particles over the
+# 0.08 m face). Above phi + 2 deg: a face left steeper than phi by more than the
+# lattice's angle resolution (one particle over the ~10 particles of the fitted 20-80 %
+# of the height is ~ 2 deg at 30 deg). Below phi - 7 deg: released material runs out
+# with its momentum and is held only once slow, so it may stop gentler than phi, but
+# not gentler than 26.3 deg, the slope that the weakest reading of the same friction
+# angle (the plane-strain Drucker-Prager cone, arctan(3 alpha_phi)) holds, less 2 deg
+# of lattice resolution. At dp = 0.01 (8 particles) 10-16 particles fail and the angle
+# at rest is a lattice figure (23-36 deg), so the rest tests run at 0.005.
 REST_BAND = (PHI - 7.0, PHI + 2.0)
 
 
@@ -158,25 +164,29 @@ def _at_rest(rec):
 
 
 def test_face_steeper_than_phi_fails_and_comes_to_rest_near_phi():
-    """Case 6 (failing half), unyielded = rigid: a phi + 15 deg face under water,
-    leaning on the upstream wall and ending on the floor, fails, comes to rest within
-    2.5 s (held again) and its angle at rest lies in REST_BAND."""
-    sim, rec, _ = _slope_run(PHI + 15.0, t_end=2.5)
+    """Case 6 (failing half), unyielded = rigid, dp = 0.005: a phi + 15 deg face under
+    water, leaning on the upstream wall and ending on the floor, fails, comes to rest
+    within 2.5 s (held again) and its angle at rest lies in REST_BAND."""
+    sim, rec, _ = _slope_run(PHI + 15.0, dp=0.005, t_end=2.5)
     height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
     assert sim.scene.get("sediment.friction_angle_deg") == PHI
     assert series(rec, "n_releases")[-1] > 0 and series(rec, "n_holds")[-1] > 0
     assert _at_rest(rec)
-    angle = face_angle(sim.p, 0.01, height, crest)
+    angle = face_angle(sim.p, 0.005, height, crest)
     assert REST_BAND[0] <= angle <= REST_BAND[1], angle
 
 
-@pytest.mark.xfail(strict=True, reason="dry released material runs out far below phi "
-                   "(12 deg at 3 s, dp = 0.01): without water drag it creeps faster than "
-                   "rest_speed at the released plateau and is not held again")
 def test_dry_face_steeper_than_phi_comes_to_rest_near_phi():
-    sim, rec, _ = _slope_run(PHI + 15.0, t_end=2.5, dry=True)
+    """The same face in air (dp = 0.005): with no water to slow it, released material
+    is stopped by the Coulomb friction of sliding (solver/yielding.py) and held; at rest
+    within 2.5 s, its angle in REST_BAND. Without that friction (sediment.stopping =
+    none) it crept on at the released viscosity and ran out to ~12 deg."""
+    sim, rec, _ = _slope_run(PHI + 15.0, dp=0.005, t_end=2.5, dry=True)
     height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
-    assert REST_BAND[0] <= face_angle(sim.p, 0.01, height, crest) <= REST_BAND[1]
+    assert series(rec, "n_releases")[-1] > 0 and series(rec, "n_holds")[-1] > 0
+    assert _at_rest(rec)
+    angle = face_angle(sim.p, 0.005, height, crest)
+    assert REST_BAND[0] <= angle <= REST_BAND[1], angle
 
 
 def test_dry_face_steeper_than_phi_fails():
@@ -194,15 +204,6 @@ def test_face_gentler_than_phi_stands():
     moved = np.abs(surface_profile(sim.p, 0.01, 0.6) - top0).max()
     assert moved < 0.5 * 0.01
     assert series(rec, "n_releases")[-1] == 0
-
-
-@pytest.mark.slow
-def test_face_fails_and_rests_near_phi_at_dp_0005():
-    """The failing half at dp = 0.005 (16 particles over the face height)."""
-    sim, rec, _ = _slope_run(PHI + 15.0, dp=0.005, t_end=2.5)
-    height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
-    assert _at_rest(rec)
-    assert REST_BAND[0] <= face_angle(sim.p, 0.005, height, crest) <= REST_BAND[1]
 
 
 def test_submerged_slope_with_viscous_unyielded_material_fails():
