@@ -189,6 +189,25 @@ def test_dry_face_steeper_than_phi_comes_to_rest_near_phi():
     assert REST_BAND[0] <= angle <= REST_BAND[1], angle
 
 
+def test_a_dry_floor_is_floor_and_an_apron_stays_a_wall():
+    """The column floors of the skeleton: beyond a dry wedge (no fluid there at t = 0)
+    the tank floor is floor, so sediment running out onto it is bed; a solid above the
+    floor (the study's apron and barrier, dry at t = 0) and the side walls stay walls."""
+    raw = yaml.safe_load(resolve_path("submerged_slope").read_text())
+    raw["fluid"].pop("water")
+    raw["resolution"]["dp"] = 0.01
+    sim = Simulation(Scene(raw, "dry"))
+    wedge_toe = sim.scene.get("slope.crest") + 0.08 / math.tan(math.radians(21.0))
+    beyond = (np.arange(sim.n_columns) + 0.5) * 0.01 > wedge_toe + 0.01
+    floor = sim.column_floor
+    assert np.all(floor[beyond][:-1] == 0.0) and np.isinf(floor[-1])
+    study = Simulation(load_scene("study_case", ["resolution.dp=0.025", "barrier.height=0.05"]))
+    xc = (np.arange(study.n_columns) + 0.5) * 0.025
+    apron = (xc > 1.0) & (xc < 1.5)  # dam.x to the apron's end: dry solid at z = 0.1
+    assert np.all(np.isinf(study.column_floor[apron]))
+    assert np.all(np.isfinite(study.column_floor[(xc < 1.0) | ((xc > 1.5) & (xc < 3.0))]))
+
+
 def test_dry_face_steeper_than_phi_fails():
     """In air the phi + 15 deg face fails too (released and flattened by over 5 deg)."""
     sim, rec, _ = _slope_run(PHI + 15.0, t_end=1.0, dry=True)
