@@ -7,21 +7,21 @@ when the stress driving it exceeds its strength:
     against the Shields critical stress of a surface grain plus the Mohr-Coulomb strength
     of the overburden above the particle's top, tau_c + c + tan(phi) rho' g d_top;
   * gravity on a face: the particle lies wholly above the repose surface at the
-    friction angle (the face there is steeper than phi).
+    friction angle, where the bed smoothed over sediment.surface_smoothing is steeper
+    than phi too (a face in excess).
 A released particle moves with the Bingham-Cross viscosity and is held again only when
 it is slow (|u| < sediment.rest_speed), no face is in excess there and the flow's drive
 has fallen below sediment.hold_ratio of its strength: release and hold thresholds
 differ, so a particle at the threshold does not flicker. Holding a particle removes its
 momentum m u (at most m rest_speed); the removed momentum and energy are tallied.
 
-A released bed particle that no flow drives (drive below hold_ratio of its strength)
-and that slides on grains or a floor the friction angle holds (no face in excess there,
-or a smoothed bed gentler than phi) is stopping. It is decelerated by the Coulomb
-friction of its buoyant weight, tan(phi) cos(theta) g rho'/rho on a bed sloping at
-theta, against its velocity (sediment.stopping = coulomb), until it is slow enough to
-be held. A face steeper than phi is not braked: it fails. The regularised
-viscosity alone cannot stop it: below tau_y / mu0 its stress is mu0 gdot, less than the
-yield stress, and it creeps.
+A released bed particle that meets the hold's conditions but its speed is stopping: no
+flow drives it and it slides on grains or a floor the friction angle holds. It is
+decelerated by the Coulomb friction of its buoyant weight, tan(phi) cos(theta) g rho'/rho
+on a bed sloping at theta, against its velocity (sediment.stopping = coulomb), until it
+is slow enough to be held; a face in excess is not braked, it fails. The regularised
+viscosity alone cannot stop such a particle: below tau_y / mu0 its stress is mu0 gdot,
+less than the yield stress, and it creeps.
 """
 
 import math
