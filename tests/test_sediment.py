@@ -216,10 +216,12 @@ def test_dry_face_steeper_than_phi_fails():
     assert face_angle(sim.p, 0.01, height, crest) < PHI + 15.0 - 5.0
 
 
-def test_face_gentler_than_phi_stands():
+@pytest.mark.parametrize("dry", [False, True])
+def test_face_gentler_than_phi_stands(dry):
     """Case 6 (standing half): phi - 3 deg stands (the surface moves less than 0.5 dp,
-    nothing is released) in the same scene in which the face above fails and runs out."""
-    sim, rec, top0 = _slope_run(PHI - 3.0, t_end=0.5)
+    nothing is released) in the same scene in which the face above fails and runs out,
+    under water and in air."""
+    sim, rec, top0 = _slope_run(PHI - 3.0, t_end=0.5, dry=dry)
     moved = np.abs(surface_profile(sim.p, 0.01, 0.6) - top0).max()
     assert moved < 0.5 * 0.01
     assert series(rec, "n_releases")[-1] == 0
