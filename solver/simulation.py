@@ -114,11 +114,9 @@ class Simulation:
         np.minimum.at(floor, columns_of(p.is_fluid), p.z[p.is_fluid] - 0.5 * dp)
         inside = ~p.is_fluid & (p.x > self.column_x0) & \
             (p.x < self.column_x0 + self.values["tank"]["length"])
-        solid_top = np.full(self.n_columns, np.inf)
-        solid_top[np.unique(columns_of(inside))] = -np.inf
+        solid_top = np.full(self.n_columns, -np.inf)  # -inf: no solid in the column
         np.maximum.at(solid_top, columns_of(inside), p.z[inside] + 0.5 * dp)
-        lowest = floor.min()
-        dry_floor = np.isinf(floor) & (np.abs(solid_top - lowest) < 0.5 * dp)
+        dry_floor = np.isinf(floor) & (np.abs(solid_top - floor.min()) < 0.5 * dp)
         floor[dry_floor] = solid_top[dry_floor]
         return floor
 
