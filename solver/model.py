@@ -58,6 +58,15 @@ def critical_stress(sed, rho_w, mu_w, g_abs) -> float:
     return theta * (sed["density"] - rho_w) * g_abs * sed["grain_diameter"]
 
 
+def shear_cover(sed) -> dict:
+    """Start and end of the water cover over which the wall-law stress is ramped in."""
+    lo, hi = sed["shear_cover"]
+    if not 0.0 <= lo < hi <= 1.0:
+        raise InputError("sediment.shear_cover",
+                         f"must satisfy 0 <= start < end <= 1, got [{lo:g}, {hi:g}]")
+    return {"shear_cover_start": lo, "shear_cover_full": hi}
+
+
 def build_model(values) -> Model:
     ph = values["physics"]
     dp = values["resolution"]["dp"]
@@ -107,6 +116,7 @@ def build_model(values) -> Model:
             stopping_deceleration=(tan_phi * abs(g) * rho_buoyant / rho_s
                                    if sed["stopping"] == "coulomb" else 0.0),
             surface_smoothing=sed["surface_smoothing"], shear_height=sed["shear_height"],
+            **shear_cover(sed),
             roughness=sed["roughness_factor"] * sed["grain_diameter"],
             von_karman=ph["von_karman"])
     diffusion = ph["density_diffusion"]

@@ -39,6 +39,10 @@ class RheologyParams(NamedTuple):
     stopping_deceleration: float
     surface_smoothing: float  # m, half-width of the bed-surface smoothing
     shear_height: float  # m, z_ref of the wall-law bed shear stress
+    # water cover of the wall law's height range at which its stress starts to count
+    # and counts in full (solver/skeleton.py)
+    shear_cover_start: float
+    shear_cover_full: float
     roughness: float  # m, Nikuradse k_s of the bed
     von_karman: float
 

@@ -135,6 +135,9 @@ SCHEMA = {
         # Shields number (None: Soulsby & Whitehouse 1997 from the grain size)
         "surface_smoothing": _pos(0.02, hi=0.5),
         "shear_height": _pos(0.02, hi=0.5),
+        # the water's cover of the wall law's height range (0.5-4 shear_height above the
+        # bed) over which its stress is ramped in: spray over a dry bed shears nothing
+        "shear_cover": Param("interval", [0.25, 0.75]),
         "roughness_factor": _pos(2.5, hi=100.0),
         "critical_shields": Param("float", None, lo=0.0, hi=1.0, optional=True),
         # hysteresis of the hold (rigid): a released particle is held again only below

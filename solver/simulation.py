@@ -48,7 +48,8 @@ class Simulation:
         self.n_columns = int(round(tank["length"] / self.model.dp)) + 1
         self.column_floor = self._column_floors()
         self.columns = {name: np.zeros(self.n_columns) for name in
-                        ("top", "surface", "slope", "repose", "tau_b", "u_sum", "u_count")}
+                        ("top", "surface", "slope", "repose", "tau_b", "u_sum", "u_weight",
+                          "u_volume")}
         rp = self.model.rheology
         self.smoothing_columns = (max(1, int(round(rp.surface_smoothing / self.model.dp)))
                                   if rp is not None else 0)
@@ -161,10 +162,11 @@ class Simulation:
                            rp.bed_fraction, col["surface"], rp.rho_buoyant, rp.g_abs, p.p_eff)
         if rp.rigid_unyielded:
             repose_surface(col["top"], dp, rp.tan_phi, col["repose"])
-            bed_shear_stress(p.x, p.z, p.vx, p.vz, p.phase, p.is_fluid, WATER, x0, dp,
-                             col["surface"], col["slope"], n, rp.shear_height, rp.roughness,
-                             rp.von_karman, rp.rho_water, col["u_sum"], col["u_count"],
-                             col["tau_b"])
+            bed_shear_stress(p.x, p.z, p.vx, p.vz, p.mass, p.rho, p.phase, p.is_fluid,
+                             WATER, x0, dp, col["surface"], col["slope"], n, rp.shear_height,
+                             rp.roughness, rp.von_karman, rp.rho_water, rp.shear_cover_start,
+                             rp.shear_cover_full, col["u_sum"], col["u_weight"],
+                             col["u_volume"], col["tau_b"])
 
     def prime(self):
         """One evaluation at t = 0 so that c_v, p' and the rheology exist before the

@@ -99,37 +99,65 @@ def repose_surface(top, dp, tan_repose, repose):
 
 
 @njit(cache=True)
-def bed_shear_stress(x, z, vx, vz, phase, is_fluid, water_phase, x_lo, dp, surface, slope,
-                     n, z_ref, k_s, kappa, rho_w, u_sum, u_count, tau_b):
+def wall_law_weight(eta, z_ref):
+    """Weight of a water particle eta above the bed in the wall-law estimate: zero below
+    z_ref / 2 and above 4 z_ref, one at z_ref, linear in log2(eta / z_ref) between. It
+    goes to zero at both ends, so the estimate changes continuously as particles cross
+    them, and reaches far enough up to find the water above a sheet of moving grains
+    that fills the lowest centimetres."""
+    if not (0.5 * z_ref < eta < 4.0 * z_ref):  # False for NaN
+        return 0.0
+    octaves = math.log2(eta / z_ref)
+    return 1.0 + octaves if octaves < 0.0 else 1.0 - 0.5 * octaves
+
+
+@njit(cache=True)
+def bed_shear_stress(x, z, vx, vz, mass, rho, phase, is_fluid, water_phase, x_lo, dp,
+                     surface, slope, n, z_ref, k_s, kappa, rho_w, cover_lo, cover_hi,
+                     u_sum, u_weight, u_volume, tau_b):
     """Bed shear stress of every column from the rough-wall log law,
     u_t(eta) = u* / kappa ln(30 eta / k_s), inverted at each water particle between
-    z_ref / 2 and 2 z_ref above the smoothed surface (u_t along the surface), averaged
-    over the same +-n columns as the surface: tau_b = rho_w u*^2 (0 without water
-    there). The height z_ref is physical, so the stress does not hinge on dp."""
+    z_ref / 2 and 4 z_ref above the smoothed surface (u_t along the surface; weighted by
+    wall_law_weight), averaged over the same +-n columns as the surface:
+    tau_b = f rho_w u*^2. The height z_ref is physical, so the stress does not hinge on
+    dp. f is the water's cover of that range: the weighted water volume over the
+    weighted volume of the range (dp z_ref / ln 2 a column), ramped from 0 at cover_lo to
+    1 at cover_hi. A flow over the bed fills the range (f = 1); spray flying over a dry
+    bed does not, and shears nothing."""
     ncol = surface.shape[0]
     u_sum[:] = 0.0
-    u_count[:] = 0.0
+    u_weight[:] = 0.0
+    u_volume[:] = 0.0
     for a in range(x.shape[0]):
         if not (is_fluid[a] and phase[a] == water_phase):
             continue
         c = column_of(x[a], x_lo, dp, ncol)
-        eta = z[a] - surface[c]  # NaN without bed: fails the test below
-        if not (0.5 * z_ref < eta <= 2.0 * z_ref):
+        eta = z[a] - surface[c]  # NaN without bed: weight 0
+        w = wall_law_weight(eta, z_ref)
+        if w <= 0.0:
             continue
         s = slope[c]
         u_t = (vx[a] + s * vz[a]) / math.sqrt(1.0 + s * s)
-        u_sum[c] += kappa * u_t / math.log(30.0 * max(eta, k_s) / k_s)
-        u_count[c] += 1.0
+        u_sum[c] += w * kappa * u_t / math.log(30.0 * max(eta, k_s) / k_s)
+        u_weight[c] += w
+        u_volume[c] += w * mass[a] / rho[a]
+    range_volume = dp * z_ref / math.log(2.0)  # dp times the integral of the weight
     for c in range(ncol):
         tau_b[c] = 0.0
         if not math.isfinite(surface[c]):
             continue
         su = 0.0
         sn = 0.0
+        sv = 0.0
+        sw = 0.0
         for k in range(max(c - n, 0), min(c + n + 1, ncol)):
             w = n + 1.0 - abs(k - c)
             su += w * u_sum[k]
-            sn += w * u_count[k]
+            sn += w * u_weight[k]
+            sv += w * u_volume[k]
+            sw += w
         if sn > 0.0:
             u_star = su / sn
-            tau_b[c] = rho_w * u_star * u_star
+            cover = sv / (sw * range_volume)
+            f = min(max((cover - cover_lo) / (cover_hi - cover_lo), 0.0), 1.0)
+            tau_b[c] = f * rho_w * u_star * u_star

@@ -132,7 +132,8 @@ def _params(**changes):
                 saturated=True, rigid_unyielded=True, tan_phi=math.tan(math.radians(31.0)),
                 cohesion=0.0, rho_buoyant=324.0, critical_stress=tau_c, rest_speed=0.01,
                 hold_ratio=0.5, surface_smoothing=0.02, shear_height=0.02,
-                roughness=2.5 * 0.0035, von_karman=0.41,
+                shear_cover_start=0.25, shear_cover_full=0.75, roughness=2.5 * 0.0035,
+                von_karman=0.41,
                 stopping_deceleration=math.tan(math.radians(31.0)) * 9.81 * 324.0 / 1324.0)
     base.update(changes)
     return RheologyParams(**base)
@@ -254,25 +255,76 @@ def _log_law_water(u_star, dp, surface=0.1, k_s=2.5 * 0.0035, length=0.3):
 
 @pytest.mark.parametrize("dp", [0.01, 0.005, 0.0025])
 def test_bed_shear_stress_of_a_log_law_flow_is_rho_u_star_squared(dp):
-    """The wall law inverted at a fixed physical height gives tau_b = rho_w u*^2 of a
-    log-law flow at every dp (the particles sampled change with dp, the stress does not);
-    only particles between z_ref / 2 and 2 z_ref count: a flow there at rest reads 0."""
+    """The wall law inverted over a fixed physical height range gives tau_b = rho_w u*^2
+    of a log-law flow at every dp (the particles sampled change with dp, the stress does
+    not); only particles between z_ref / 2 and 4 z_ref count: a flow there at rest reads
+    0, and so does a flow at rest below z_ref / 2 and moving only above 4 z_ref."""
     u_star = 0.05
     x, z, u = _log_law_water(u_star, dp)
     n = len(x)
     ncol = int(round(0.3 / dp))
     surface = np.full(ncol, 0.1)
-    cols = [np.zeros(ncol) for _ in range(3)]
+    cols = [np.zeros(ncol) for _ in range(4)]
     nsm = int(round(0.02 / dp))
-    bed_shear_stress(x, z, u, np.zeros(n), np.zeros(n, np.int32), np.ones(n, np.bool_), 0,
-                     0.0, dp, surface, np.zeros(ncol), nsm, 0.02, 2.5 * 0.0035, 0.41, 1000.0,
-                     *cols)
-    assert np.allclose(cols[2], 1000.0 * u_star**2, rtol=1e-9)
-    u_still = np.where(np.abs(z - 0.1 - 0.02) < 0.03, 0.0, u)  # the band at rest
-    bed_shear_stress(x, z, u_still, np.zeros(n), np.zeros(n, np.int32), np.ones(n, np.bool_),
-                     0, 0.0, dp, surface, np.zeros(ncol), nsm, 0.02, 2.5 * 0.0035, 0.41,
-                     1000.0, *cols)
-    assert np.all(cols[2] == 0.0)
+
+    def tau_b(vx):
+        bed_shear_stress(x, z, vx, np.zeros(n), np.full(n, 1000.0 * dp * dp),
+                         np.full(n, 1000.0), np.zeros(n, np.int32), np.ones(n, np.bool_),
+                         0, 0.0, dp, surface, np.zeros(ncol), nsm, 0.02, 2.5 * 0.0035,
+                         0.41, 1000.0, 0.25, 0.75, *cols)
+        return cols[3].copy()
+
+    # rtol: round-off of the weighted sums only (every particle gives the exact u*)
+    assert np.allclose(tau_b(u), 1000.0 * u_star**2, rtol=1e-9)
+    eta = z - 0.1
+    assert np.all(tau_b(np.where((eta > 0.01) & (eta < 0.08), 0.0, u)) == 0.0)
+    # the complement moves: the range is not wider than stated
+    assert np.all(tau_b(np.where((eta > 0.01) & (eta < 0.08), u, 0.0)) > 0.0)
+
+
+def _shear_of(x, z, u, dp, ncol, n_smooth=0):
+    """bed_shear_stress over a flat bed at z = 0.1: (tau_b, summed weight) per column."""
+    n = len(x)
+    cols = [np.zeros(ncol) for _ in range(4)]
+    bed_shear_stress(np.asarray(x), np.asarray(z), np.asarray(u), np.zeros(n),
+                     np.full(n, 1000.0 * dp * dp), np.full(n, 1000.0), np.zeros(n, np.int32),
+                     np.ones(n, np.bool_), 0, 0.0, dp, np.full(ncol, 0.1), np.zeros(ncol),
+                     n_smooth, 0.02, 2.5 * 0.0035, 0.41, 1000.0, 0.25, 0.75, *cols)
+    return cols[3], cols[1]
+
+
+def test_a_particle_crossing_the_top_of_the_range_changes_the_weight_continuously():
+    """One water particle rising through the top of the wall law's range: its weight
+    falls continuously to zero (no jump of the sample as it leaves)."""
+    dp = 0.005
+    weights = np.array([_shear_of([0.0075], [0.1 + eta], [1.0], dp, 3)[1][1]
+                        for eta in np.linspace(0.07, 0.0805, 22)])
+    assert weights[0] > 0.08 and weights[-1] == 0.0
+    # a 0.5 mm step changes the weight by at most 0.5 mm / (2 ln 2 x 4 z_ref) = 0.0045
+    assert np.max(np.abs(np.diff(weights))) < 0.006
+
+
+@pytest.mark.parametrize("dp", [0.01, 0.005])
+def test_spray_over_a_dry_bed_shears_nothing_and_a_filling_flow_ramps_in(dp):
+    """Two droplets at z_ref over a bare bed at 3 m/s (u* ~ 0.3 m/s, 90 Pa if they
+    counted as a flow) give no stress (at dp = 0.01 they cover 19 % of the range's
+    weighted volume, below the 25 % where the ramp starts); a log-law layer that covers
+    the range gives rho u*^2; one that fills only the lowest part gives a part of it, and
+    the stress grows with the layer's depth."""
+    ncol = int(round(0.3 / dp))
+    nsm = int(round(0.02 / dp))
+    tau, _ = _shear_of([0.15, 0.15 + dp], [0.12] * 2, [3.0] * 2, dp, ncol, nsm)
+    assert np.all(tau == 0.0)
+    x, z, u = _log_law_water(0.05, dp)
+    full = 1000.0 * 0.05**2
+    stresses = []
+    for depth in (0.015, 0.025, 0.035, 0.1):
+        keep = z - 0.1 < depth
+        tau, _ = _shear_of(x[keep], z[keep], u[keep], dp, ncol, nsm)
+        stresses.append(tau[ncol // 2])
+    assert stresses[0] < 0.2 * full  # covers ~10 % of the range's weighted volume
+    assert np.all(np.diff(stresses) >= 0.0)
+    assert 0.0 < stresses[1] < full and np.isclose(stresses[-1], full, rtol=1e-9)
 
 
 def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01,
