@@ -382,6 +382,13 @@ def test_study_case_rejects_bad_combinations(override, parameter):
     assert err.value.parameter == parameter
 
 
+@pytest.mark.parametrize("cover", ["[0.8, 0.2]", "[0.5, 0.5]", "[-0.1, 0.5]", "[0.2, 1.5]"])
+def test_a_shear_cover_ramp_outside_zero_to_one_is_refused(cover):
+    with pytest.raises(InputError) as err:
+        Simulation(load_scene("study_case", [f"sediment.shear_cover={cover}"], dp=0.025))
+    assert err.value.parameter == "sediment.shear_cover"
+
+
 def test_no_barrier_means_no_barrier_particles():
     with_b = Simulation(load_scene("study_case", ["barrier.height=0.05"], dp=0.025))
     without = Simulation(load_scene("study_case", ["barrier.height=0"], dp=0.025))
