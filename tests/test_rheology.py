@@ -322,7 +322,7 @@ def test_spray_over_a_dry_bed_shears_nothing_and_a_filling_flow_ramps_in(dp):
         keep = z - 0.1 < depth
         tau, _ = _shear_of(x[keep], z[keep], u[keep], dp, ncol, nsm)
         stresses.append(tau[ncol // 2])
-    assert stresses[0] < 0.2 * full  # covers ~10 % of the range's weighted volume
+    assert stresses[0] < 0.2 * full  # covers ~5 % of the range, below the ramp start
     assert np.all(np.diff(stresses) >= 0.0)
     assert 0.0 < stresses[1] < full and np.isclose(stresses[-1], full, rtol=1e-9)
 
