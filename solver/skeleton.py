@@ -103,8 +103,8 @@ def wall_law_weight(eta, z_ref):
     """Weight of a water particle eta above the bed in the wall-law estimate: zero below
     z_ref / 2 and above 4 z_ref, one at z_ref, linear in log2(eta / z_ref) between. It
     goes to zero at both ends, so the estimate changes continuously as particles cross
-    them, and reaches far enough up to find the water above a sheet of moving grains
-    that fills the lowest centimetres."""
+    them, and reaches far enough up that water above a sheet of moving grains a few
+    centimetres thick still counts, in part (bed_shear_stress's cover)."""
     if not (0.5 * z_ref < eta < 4.0 * z_ref):  # False for NaN
         return 0.0
     octaves = math.log2(eta / z_ref)
