@@ -55,4 +55,4 @@ convergence:
     # the scene's setting, which each knob varies around; every setting runs K
     # (convergence.realizations) realizations and is judged against the most
     # conservative one (results/knobs_summary.csv)
-    base: {cfl: 0.2, coefsound: 20}
+    base: {cfl: 0.3, coefsound: 20}

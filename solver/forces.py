@@ -281,6 +281,31 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
         cv[a] = cv_sed / cv_all if sed_a else 0.0
 
 
+@njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
+def continuity_change(x, z, rho, vol, wx, wz, table, count, grid, prm, drho):
+    """Adds to drho/dt the continuity term (S3) of a velocity change (wx, wz) of every
+    particle, rho_a sum_b V_b (w_a - w_b) . grad_a W_ab, over the same neighbour list and
+    positions as the evaluation it corrects (the term is linear in the velocities)."""
+    h = prm.h
+    fac0 = -5.0 * prm.alpha / (h * h)
+    inv_h = 1.0 / h
+    support2 = prm.support2
+    period = grid.period
+    inv_period = grid.inv_period
+    for a in prange(x.shape[0]):
+        xa = x[a]
+        za = z[a]
+        wxa = wx[a]
+        wza = wz[a]
+        cont = 0.0
+        for k in range(count[a]):
+            b = table[a, k]
+            dx, dz, r2, q, t = pair_geometry(xa, za, x[b], z[b], period, inv_period,
+                                             inv_h, support2)
+            cont += vol[b] * fac0 * t * t * t * ((wxa - wx[b]) * dx + (wza - wz[b]) * dz)
+        drho[a] += rho[a] * cont
+
+
 @njit(parallel=True, cache=True)
 def sps_stress(gxx, gxz, gzx, gzz, rho, is_fluid, phase, water_phase, cs_delta2, ci_delta2,
                tau_xx, tau_xz, tau_zz, nu_t):

@@ -2,7 +2,15 @@
 
 Predictor (half step):  u' = u + dt/2 a(n),  r' = r + dt/2 u,  rho' = rho + dt/2 drho(n)
 Corrector:  u(n+1) = u + dt a',  r(n+1) = r + dt (u + u(n+1))/2,
-            rho(n+1) = rho (2 - eps)/(2 + eps), eps = -drho'/rho' dt.
+            rho(n+1) = rho (2 - eps)/(2 + eps), eps = -drho*/rho' dt.
+drho* is the density rate at r' with the velocity that moves the particles over the step,
+(u + u(n+1))/2, as the positions have it (physics.density_update = trapezoid, the
+default): the half-step evaluation's drho' saw u', and `midstep_velocity_change` with
+forces.continuity_change adds the continuity term of the difference. With
+density_update = midpoint (DualSPHysics' scheme) drho* = drho': the pair (rho, u) is then
+advanced by the explicit midpoint rule, which amplifies an undamped acoustic oscillation
+by (omega dt)^4 / 8 a step; the trapezoid makes it the Stoermer-Verlet rule, which does
+not (docs/model.md section 7).
 Boundary particles keep position and zero velocity; their density evolves by (S3)
 and is clamped at rho0 (no suction on walls). Held (rigid unyielded) sediment keeps its
 start-of-step position with zero velocity; its density evolves unclamped.
@@ -73,6 +81,25 @@ def corrector(x, z, vx, vz, rho, press, is_fluid, frozen, phase, drho, ax, az,
             r = max(r, rho0_phase[k])
         rho[a] = r
         press[a] = pressure(r, rho0_phase[k], b_phase[k], gamma)
+
+
+@njit(parallel=True, cache=True)
+def midstep_velocity_change(vx_n, vz_n, ax, az, seen_vx, seen_vz, is_fluid, frozen, dt,
+                            wx, wz):
+    """(u(n) + u(n+1))/2 - u' of every particle, u' the velocity the half-step
+    evaluation's continuity saw: a held particle stays at rest over the step, a boundary
+    particle is at rest (its continuity term already takes u = 0)."""
+    half = 0.5 * dt
+    for a in prange(vx_n.shape[0]):
+        if not is_fluid[a]:
+            wx[a] = 0.0
+            wz[a] = 0.0
+        elif frozen[a]:
+            wx[a] = -seen_vx[a]
+            wz[a] = -seen_vz[a]
+        else:
+            wx[a] = vx_n[a] + half * ax[a] - seen_vx[a]
+            wz[a] = vz_n[a] + half * az[a] - seen_vz[a]
 
 
 @njit(cache=True)

@@ -28,6 +28,7 @@ class Model:
     forces: ForceParams
     rheology: RheologyParams | None  # None: no sediment in the scene
     cfl: float
+    trapezoid_density: bool  # the corrector's density rate with (u + u(n+1))/2
     sps: bool
     sps_cs_delta2: float
     sps_ci_delta2: float
@@ -135,7 +136,8 @@ def build_model(values) -> Model:
         raise InputError("physics.density_limits", "must bracket 1, e.g. [0.5, 2.0]")
     return Model(dp=dp, h=h, c0=c0, gamma=gamma, gravity_z=g, rho0=rho0, b=b, mu=mu,
                  phase_names=("water", "sediment"), forces=fp, rheology=rheology,
-                 cfl=ph["cfl"], sps=ph["sps"],
+                 cfl=ph["cfl"], trapezoid_density=ph["density_update"] == "trapezoid",
+                 sps=ph["sps"],
                  sps_cs_delta2=(ph["sps_cs"] * dp) ** 2, sps_ci_delta2=ph["sps_ci"] * dp * dp,
                  density_limits=(lo, hi), density_error_limit=ph["density_error_limit"],
                  min_dt_ratio=ph["min_dt_ratio"],

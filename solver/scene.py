@@ -60,6 +60,9 @@ PHYSICS = {
     "reference_depth": Param("float", None, lo=0.0, optional=True),
     "coefh": Param("float", 1.0, lo=0.75, hi=2.0, lo_closed=True),
     "cfl": _pos(0.2, hi=0.4),
+    # the corrector's density rate: with the step's mean velocity (trapezoid, as the
+    # positions) or the half-step one (midpoint, DualSPHysics); solver/integrator.py
+    "density_update": Param("choice", "trapezoid", choices=("trapezoid", "midpoint")),
     "gamma": Param("float", 7.0, lo=1.0, hi=10.0, lo_closed=True),
     "density_diffusion": Param("choice", "fourtakas", choices=("fourtakas", "molteni", "none")),
     "delta": _nonneg(0.1, hi=1.0),

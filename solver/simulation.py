@@ -9,9 +9,16 @@ from tqdm import tqdm
 
 from .cells import counting_sort, make_grid
 from .errors import StabilityError
-from .forces import gather_fields, interact, sps_stress
+from .forces import continuity_change, gather_fields, interact, sps_stress
 from .geometry import SEDIMENT, WATER, build, perturbed
-from .integrator import check_state, corrector, max_speed, predictor, time_step_limits
+from .integrator import (
+    check_state,
+    corrector,
+    max_speed,
+    midstep_velocity_change,
+    predictor,
+    time_step_limits,
+)
 from .model import build_model
 from .neighbours import NeighbourList, search_radius
 from .particles import Particles
@@ -210,6 +217,13 @@ class Simulation:
         t = self._lap("integrator", t)
         self.evaluate()
         t = wallclock.perf_counter()
+        if m.trapezoid_density:
+            midstep_velocity_change(p.vx_n, p.vz_n, p.ax, p.az, p.seen_vx, p.seen_vz,
+                                    p.is_fluid, p.frozen, dt, p.dvx_mid, p.dvz_mid)
+            continuity_change(p.x, p.z, p.rho, p.vol, p.dvx_mid, p.dvz_mid,
+                              self.neighbours.table, self.neighbours.count, self.grid,
+                              m.forces, p.drho)
+            t = self._lap("forces", t)
         corrector(*args)
         self.t += dt
         self.steps += 1

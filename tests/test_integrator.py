@@ -1,0 +1,111 @@
+"""The Symplectic step's density update (solver/integrator.py): the corrector's density
+rate with the step's mean velocity keeps the energy of an inviscid acoustic oscillation,
+the half-step one (DualSPHysics' form) does not."""
+
+import numpy as np
+import pytest
+
+from solver.forces import continuity_change
+from solver.scene import Scene
+from solver.simulation import Simulation
+
+C0 = 20.0  # m/s: the droplet's sound speed (breathing period ~ size / c0)
+
+
+def droplet(update, cfl, size=0.06, dp=0.01, compression=0.02):
+    """A square water droplet in free space (no gravity, no viscosity of any kind, no
+    density diffusion, no SPS), released compressed by `compression`: nothing damps its
+    breathing, and the SPH equations conserve kinetic + elastic energy exactly in time."""
+    raw = {"tank": {"length": 0.6, "height": 0.6},
+           "fluid": {"drop": {"x": [0.3 - size / 2, 0.3 + size / 2],
+                              "z": [0.3 - size / 2, 0.3 + size / 2]}},
+           "resolution": {"dp": dp}, "time": {"t_end": 1.0},
+           "physics": {"gravity": 0.0, "sound_speed": C0, "density_diffusion": "none",
+                       "viscosity": "artificial", "alpha": 0.0, "sps": False,
+                       "cfl": cfl, "density_update": update}}
+    sim = Simulation(Scene(raw, "droplet"))
+    p, m = sim.p, sim.model
+    p.rho[p.is_fluid] = m.rho0[0] * (1.0 + compression)
+    p.press[p.is_fluid] = m.b[0] * ((1.0 + compression) ** m.gamma - 1.0)
+    return sim
+
+
+def energy(sim):
+    """Kinetic energy + the Tait EOS's elastic energy, m int p / rho^2 drho, of the water."""
+    p, m = sim.p, sim.model
+    w = p.is_fluid
+    s = p.rho[w] / m.rho0[0]
+    g = m.gamma
+    elastic = m.b[0] / m.rho0[0] * ((s ** (g - 1.0) - 1.0) / (g - 1.0) + 1.0 / s - 1.0)
+    return np.sum(p.mass[w] * (elastic + 0.5 * (p.vx[w] ** 2 + p.vz[w] ** 2)))
+
+
+def breathe(update, cfl, periods=30, size=0.06):
+    """(energy / initial energy, mean density error) after every step for `periods`
+    breathing periods (size / c0 each)."""
+    sim = droplet(update, cfl, size=size)
+    e0 = energy(sim)
+    rows = []
+    while sim.t < periods * size / C0:
+        sim.step()
+        w = sim.p.is_fluid
+        rows.append((energy(sim) / e0, np.mean(sim.p.rho[w]) / sim.model.rho0[0] - 1.0))
+    return np.array(rows)
+
+
+def drift(rows):
+    """Energy averaged over the last fifth of the run against the first fifth: a
+    symplectic rule's energy error oscillates about a constant (its mean over six
+    periods does not move), an unstable one's grows."""
+    k = len(rows) // 5
+    return rows[-k:, 0].mean() / rows[:k, 0].mean() - 1.0
+
+
+@pytest.mark.parametrize("cfl", [0.2, 0.3, 0.4])
+def test_free_droplet_keeps_its_energy(cfl):
+    """Trapezoid (the default), up to the largest accepted CFL: no energy drift beyond
+    1 % over 24 periods (the bound: a tenth of what the midpoint rule gains at CFL 0.2,
+    below), and the droplet still breathes (nothing damps it: the mean density error
+    swings by more than half a percent in the last fifth, from 2 % at release)."""
+    rows = breathe("trapezoid", cfl)
+    assert abs(drift(rows)) < 0.01
+    k = len(rows) // 5
+    assert np.abs(rows[-k:, 1]).max() > 0.005
+
+
+@pytest.mark.parametrize("cfl, least_gain", [(0.2, 0.03), (0.3, 0.10)])
+def test_midpoint_density_update_feeds_the_breathing(cfl, least_gain):
+    """The companion that shows the test above can fail: the explicit midpoint rule
+    multiplies an undamped oscillation's amplitude by 1 + (omega dt)^4 / 8 a step, so
+    the same droplet gains energy, faster at a larger CFL (the least gains asserted are
+    a third of those seen, 9 % and 33 %, a margin for the droplet's mode mix)."""
+    assert drift(breathe("midpoint", cfl)) > least_gain
+
+
+def test_continuity_change_is_the_continuity_of_the_velocity_change():
+    """The corrector's extra pass adds rho_a sum_b V_b (w_a - w_b) . grad W: the density
+    rate of velocities u + w less that of u, at the same positions and densities (the
+    continuity term is linear in the velocities; delta-SPH does not see them)."""
+    sim = droplet("trapezoid", 0.3, size=0.2, compression=0.0)
+    sim.sort()
+    p = sim.p
+    rng = np.random.default_rng(7)
+    fluid = p.is_fluid
+    u = [np.where(fluid, rng.normal(0.0, 0.5, p.n), 0.0) for _ in range(2)]
+    w = [np.where(fluid, rng.normal(0.0, 0.5, p.n), 0.0) for _ in range(2)]
+    p.rho[fluid] *= 1.0 + 0.01 * rng.random(fluid.sum())  # diffusion has work to do
+
+    def rate(vx, vz):
+        p.vx[:], p.vz[:] = vx, vz
+        sim.evaluate()
+        return p.drho.copy()
+
+    before = rate(*u)
+    after = rate(u[0] + w[0], u[1] + w[1])
+    rate(*u)  # the gathered volumes of the state the pass corrects
+    corrected = before.copy()
+    continuity_change(p.x, p.z, p.rho, p.vol, w[0], w[1], sim.neighbours.table,
+                      sim.neighbours.count, sim.grid, sim.model.forces, corrected)
+    scale = np.abs(after - before).max()
+    assert scale > 0.0
+    np.testing.assert_allclose(corrected, after, rtol=0, atol=1e-9 * scale)
