@@ -85,10 +85,12 @@ def cmd_bench(args):
     if args.compare_pysph:
         from .peer import compare, pysph_available
 
+        if not args.tf > 0.0:
+            raise InputError("--tf", f"must be a time > 0 s, got {args.tf}")
         if not pysph_available():
             raise InputError("--compare-pysph", "PySPH is not installed "
                                                 "(pip install -e '.[bench]')")
-        result = compare(dx=args.dp or 0.03, tf=0.7, threads=_threads(args.threads),
+        result = compare(dx=args.dp or 0.03, tf=args.tf, threads=_threads(args.threads),
                          data_path=args.ko_data)
         print(json.dumps(result) if args.json else json.dumps(result, indent=1))
         return 0
@@ -196,6 +198,9 @@ def parser():
     b.add_argument("--ko-data", default=str(reference_data("koshizuka_oka_1996_front.csv")),
                    help="Koshizuka & Oka front data for --compare-pysph (default: the "
                         "copy shipped with the package)")
+    b.add_argument("--tf", type=float, default=0.7, metavar="S",
+                   help="physical end time of --compare-pysph in s (default 0.7; PySPH "
+                        "1.0b2 crashes at dx = 0.01 after ~0.05 s)")
     b.set_defaults(func=cmd_bench)
     q = sub.add_parser("query", help="print a selection of a study or run dataset")
     q.add_argument("results", metavar="RESULTS.nc")

@@ -114,6 +114,14 @@ def test_bench_prints_interface_json():
         result["particles"] * result["force_evaluations"] / result["wall_s"])
 
 
+@pytest.mark.parametrize("tf", ["0", "-1", "nan"])
+def test_bench_refuses_a_bad_end_time(tf):
+    r = solver("bench", "--compare-pysph", "--tf", tf)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "--tf" in lines[0], r.stderr
+
+
 def test_snapshots_are_vtk_particles(tmp_path):
     import meshio
 
