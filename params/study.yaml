@@ -34,12 +34,15 @@ resources:
   runtime_min_per_case: 30
 # Speed against accuracy (snakemake --cores 2 convergence): a resolution ladder of two
 # cases, and the time-step (CFL) and sound-speed (coefsound) knobs at one dp. dp must
-# keep the geometry on the lattice (0.1 m bed, 25 mm barrier): 0.0075 m does not, so the
-# ladder uses 6.25 mm; levels with a barrier under two particles are skipped.
+# keep the geometry on the lattice (0.1 m bed, 25 mm barrier: dp = 25 mm / k); levels
+# with a barrier under two particles are skipped. The GCI is taken over the three
+# finest levels, 12.5 / 8.33 / 5 mm (ratios 1.5 and 1.67): it divides their difference
+# by r^p - 1, so close levels (6.25 / 5 mm, r = 1.25) amplify the realizations' noise
+# (docs/uncertainty.md).
 convergence:
   cases: [[500, 25], [500, 0]]        # [apron length, barrier height] in mm
   realizations: 3                     # K per level: the ensemble spread beside the GCI
-  dp_um: [20000, 12500, 10000, 6250, 5000]   # 5 mm: 15-16 min a case (1 thread, 2 at a time)
+  dp_um: [20000, 12500, 8333, 5000]
   profile_time: 1.8
   # formal order of the SPH discretisation (Wendland C2 kernel, fixed h/dp) for the GCI's
   # factor-of-safety method (solver/convergence.py)
