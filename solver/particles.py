@@ -17,8 +17,8 @@ PERSISTENT_FLOAT = ("x", "z", "vx", "vz", "rho", "press", "mass", "mu",
 PERSISTENT_OTHER = ("phase", "is_fluid", "pid", "frozen")
 # per-evaluation results and the start-of-step copies of the Symplectic scheme
 WORK = ("ghost_vx_out", "ghost_vz_out", "cv", "p_eff", "gamma_dot", "drho", "ax", "az",
-        "gxx", "gxz", "gzx", "gzz", "visc_signal", "x_n", "z_n", "vx_n", "vz_n", "rho_n", "dvx_mid",
-        "dvz_mid")
+        "gxx", "gxz", "gzx", "gzz", "visc_signal",
+        "x_n", "z_n", "vx_n", "vz_n", "rho_n", "dvx_mid", "dvz_mid")
 # what a particle shows its neighbours in one force evaluation (forces.gather_fields)
 GATHERED = ("vol", "kind", "mu_seen", "seen_vx", "seen_vz", "sps_xx", "sps_xz", "sps_zz")
 
