@@ -50,7 +50,7 @@ def gathered(x, z, vx, vz, press, vol, table, count, h, alpha, support2, out):
         s7 = 0.0
         s8 = 0.0
         for k in range(count[a]):
-            b = a + table[a, k]  # the solver's rows hold offsets b - a
+            b = table[a, k]
             dx, dz, r2, q, t = pair_geometry(xa, za, x[b], z[b], 0.0, 0.0, inv_h, support2)
             f = fac0 * t * t * t
             w = alpha * t * t * t * t * (2.0 * q + 1.0)
@@ -159,12 +159,12 @@ def reduce_chunks(acc, out):
 
 
 def half_list(table, count):
-    """The neighbours b > a of every row (indices): each pair of the full list once."""
+    """The neighbours b > a of every row: each pair of the full list once."""
     n = len(count)
-    half = np.zeros(table.shape, np.int32)
+    half = np.zeros_like(table)
     half_count = np.zeros_like(count)
     for a in range(n):
-        row = a + table[a, :count[a]].astype(np.int64)
+        row = table[a, :count[a]]
         row = row[row > a]
         half[a, :len(row)] = row
         half_count[a] = len(row)

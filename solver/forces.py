@@ -170,7 +170,7 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
             wu_sum = 0.0
             ww_sum = 0.0
             for k in range(m):
-                b = a + table[a, k]
+                b = table[a, k]
                 dx, dz, r2, q, t = pair_geometry(xa, za, x[b], z[b], period, inv_period,
                                                  inv_h, support2)
                 ub = seen_vx[b]  # = vx[b]: the list of a boundary particle holds fluid only
@@ -217,7 +217,7 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
         dwdz = 0.0
         sig_bits = 0
         for k in range(m):
-            b = a + table[a, k]
+            b = table[a, k]
             dx, dz, r2, q, t = pair_geometry(xa, za, x[b], z[b], period, inv_period,
                                              inv_h, support2)
             inside = t > 0.0
@@ -299,7 +299,7 @@ def continuity_change(x, z, rho, vol, wx, wz, table, count, grid, prm, drho):
         wza = wz[a]
         cont = 0.0
         for k in range(count[a]):
-            b = a + table[a, k]
+            b = table[a, k]
             dx, dz, r2, q, t = pair_geometry(xa, za, x[b], z[b], period, inv_period,
                                              inv_h, support2)
             cont += vol[b] * fac0 * t * t * t * ((wxa - wx[b]) * dx + (wza - wz[b]) * dz)

@@ -19,27 +19,13 @@ does (the particle order is that of the last rebuild), and with it the round-off
 
 Boundary-boundary pairs do nothing in the force loop and are left out. Neighbours are
 stored in cell order (the particles are sorted by cell, so they lie close in memory), one
-row of an (n, width) table per particle; the width grows when a particle has more. A row
-holds offsets b - a, not indices: the cells a particle searches are 2 reach + 1 cell rows,
-one contiguous run of indices, so where every such run spans fewer than 32 768 particles
-(`offset_dtype`) the offsets fit int16, which halves the memory the list's passes stream
-(the per-step selection runs from a list no other pass has touched since the last step);
-otherwise they are int32.
+row of an (n, width) int32 table per particle; the width grows when a particle has more.
 """
 
 import numpy as np
 from numba import njit, prange
 
 from .cells import cell_of, cell_run, min_image, row_segments
-
-
-def offset_dtype(cell_start, grid):
-    """int16 if no particle's block of 2 reach + 1 cell rows spans more indices than an
-    int16 offset can hold, else int32 (counting_sort's cell_start, cells row by row)."""
-    rows = cell_start[::grid.ncx]  # first index of each cell row, and n at the end
-    block = 2 * grid.reach + 1
-    span = (rows[block:] - rows[:-block]).max() if len(rows) > block else rows[-1]
-    return np.int16 if span <= np.iinfo(np.int16).max else np.int32
 
 
 def search_radius(h, cfl, mach):
@@ -50,8 +36,7 @@ def search_radius(h, cfl, mach):
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def _fill(x, z, is_fluid, cell_start, grid, radius2, table, count):
-    """Neighbours of every particle, as offsets b - a, into table[a, :count[a]]; returns
-    max(count).
+    """Neighbours of every particle into table[a, :count[a]]; returns max(count).
 
     Branch-free: every candidate is written to the next free slot, and the slot is kept
     only if the candidate is a neighbour (a store instead of a branch that goes either
@@ -72,13 +57,13 @@ def _fill(x, z, is_fluid, cell_start, grid, radius2, table, count):
                     for b in range(j0, j1):
                         dx = min_image(xa - x[b], grid.period, grid.inv_period)
                         dz = za - z[b]
-                        table[a, min(k, last)] = b - a
+                        table[a, min(k, last)] = b
                         k += (dx * dx + dz * dz < radius2) & (b != a)
                 else:  # boundary-boundary pairs do nothing in the force loop
                     for b in range(j0, j1):
                         dx = min_image(xa - x[b], grid.period, grid.inv_period)
                         dz = za - z[b]
-                        table[a, min(k, last)] = b - a
+                        table[a, min(k, last)] = b
                         k += (dx * dx + dz * dz < radius2) & is_fluid[b]
         count[a] = k
     return count.max() if n > 0 else 0
@@ -97,17 +82,17 @@ def _select(x, z, period, inv_period, radius2, kept, kept_count, table, count):
         k = 0
         if period > 0.0:
             for j in range(kept_count[a]):
-                b = a + kept[a, j]
+                b = kept[a, j]
                 dx = min_image(xa - x[b], period, inv_period)
                 dz = za - z[b]
-                table[a, min(k, last)] = kept[a, j]
+                table[a, min(k, last)] = b
                 k += dx * dx + dz * dz < radius2
         else:
             for j in range(kept_count[a]):
-                b = a + kept[a, j]
+                b = kept[a, j]
                 dx = xa - x[b]
                 dz = za - z[b]
-                table[a, min(k, last)] = kept[a, j]
+                table[a, min(k, last)] = b
                 k += dx * dx + dz * dz < radius2
         count[a] = k
     return count.max() if n > 0 else 0
@@ -125,26 +110,24 @@ def _max_displacement(x, z, x_built, z_built, period, inv_period):
 
 
 class _Table:
-    """Rows of neighbour offsets, widened when a row overflows."""
+    """Rows of neighbour indices, widened when a row overflows."""
 
     def __init__(self, n, width):
         self.table = np.empty((n, width), np.int32)
         self.count = np.zeros(n, np.int64)
 
-    def fill(self, fill, dtype, *args):
-        """Run a filler (_fill or _select: args..., table, count) into a table of offsets
-        of `dtype`; again, wider, if a row did not fit."""
-        if self.table.dtype != dtype:
-            self.table = np.empty(self.table.shape, dtype)
+    def fill(self, fill, *args):
+        """Run a filler (_fill or _select: args..., table, count); again, wider, if a row
+        did not fit."""
         most = fill(*args, self.table, self.count)
         if most >= self.table.shape[1]:
-            self.table = np.empty((self.table.shape[0], most + 8), dtype)
+            self.table = np.empty((self.table.shape[0], most + 8), np.int32)
             fill(*args, self.table, self.count)
 
 
 class NeighbourList:
-    """a + table[a, :count[a]]: the neighbours of particle a (indices in the current
-    order) within the step's radius; kept (wider) list and the positions it was built at."""
+    """table[a, :count[a]]: the neighbours of particle a (indices in the current order)
+    within the step's radius; kept (wider) list and the positions it was built at."""
 
     def __init__(self, n, skin=0.0, width=32):
         self.skin = skin  # kept radius - radius at the last build (a length)
@@ -156,7 +139,6 @@ class NeighbourList:
         self.x_built = np.zeros(n)
         self.z_built = np.zeros(n)
         self.builds = 0  # cell searches (rebuilds) so far
-        self.dtype = np.int32  # of the offsets (offset_dtype at each build)
 
     @property
     def table(self):
@@ -165,10 +147,6 @@ class NeighbourList:
     @property
     def count(self):
         return self._step.count
-
-    def neighbours_of(self, a):
-        """The step's neighbours of particle a, as indices."""
-        return a + self.table[a, :self.count[a]].astype(np.int64)
 
     def holds(self, x, z, radius):
         """Whether the kept list holds every pair closer than `radius` at (x, z)."""
@@ -182,9 +160,7 @@ class NeighbourList:
         """Search the cells (particles already sorted into `grid`, whose cells must span
         radius + skin) for the kept list, and select the step's list from it."""
         self.kept_radius = radius + self.skin
-        self.dtype = offset_dtype(cell_start, grid)
-        self._kept.fill(_fill, self.dtype, x, z, is_fluid, cell_start, grid,
-                        self.kept_radius ** 2)
+        self._kept.fill(_fill, x, z, is_fluid, cell_start, grid, self.kept_radius ** 2)
         self.period, self.inv_period = grid.period, grid.inv_period
         self.x_built[:] = x
         self.z_built[:] = z
@@ -194,5 +170,5 @@ class NeighbourList:
 
     def select(self, x, z, radius):
         """The step's list: the kept pairs closer than `radius` (after `holds`)."""
-        self._step.fill(_select, self.dtype, x, z, self.period, self.inv_period,
-                        radius * radius, self._kept.table, self._kept.count)
+        self._step.fill(_select, x, z, self.period, self.inv_period, radius * radius,
+                        self._kept.table, self._kept.count)

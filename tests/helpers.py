@@ -21,7 +21,7 @@ def by_pid(p, name):
 
 def list_pairs(nl):
     """The (a, b) pairs a NeighbourList holds."""
-    return {(a, int(b)) for a in range(len(nl.count)) for b in nl.neighbours_of(a)}
+    return {(a, int(b)) for a in range(len(nl.count)) for b in nl.table[a, :nl.count[a]]}
 
 
 def neighbour_pairs_bruteforce(x, z, radius, period=0.0):

@@ -57,23 +57,6 @@ def test_kept_list_gives_the_pairs_of_the_moved_cloud_or_is_rebuilt(n, move, per
         assert found == expected_pairs(x1, z1, fluid, radius, period if periodic else 0.0)
 
 
-@pytest.mark.parametrize("height, dtype", [(2.0, np.int16), (0.03, np.int32)])
-def test_offsets_are_int16_only_where_every_searched_block_fits(height, dtype):
-    """40 000 particles in a tall box (a block of 5 cell rows holds ~2 000 of them: int16
-    offsets) and in a strip only a few cell rows high (a block holds nearly all of them:
-    an int16 offset would wrap, so int32): the listed neighbours of 300 sampled particles
-    must be exactly the brute-force ones in both."""
-    rng = np.random.default_rng(11)
-    n, radius = 40_000, 0.02
-    x, z = rng.uniform(0.0, 1.0, n), rng.uniform(0.0, height, n)
-    nl, order = kept_list(x, z, np.ones(n, np.bool_), radius, 0.005)
-    assert nl.table.dtype == dtype
-    xs, zs = x[order], z[order]
-    for a in rng.choice(n, 300, replace=False):
-        close = np.flatnonzero((xs - xs[a]) ** 2 + (zs - zs[a]) ** 2 < radius ** 2)
-        assert set(nl.neighbours_of(a)) == set(close[close != a])
-
-
 def test_skin_zero_searches_the_cells_every_step():
     x, z = np.random.default_rng(3).uniform(0.0, 1.0, (2, 50))
     nl, order = kept_list(x, z, np.ones(50, np.bool_), 0.1, 0.0)
