@@ -53,9 +53,9 @@ convergence:
   knobs:
     case: [500, 25]
     dp_um: 12500
-    cfl: [0.1, 0.2, 0.3, 0.4]
+    cfl: [0.1, 0.2, 0.3, 0.4, 0.5]
     coefsound: [10, 20, 40]
     # the scene's setting, which each knob varies around; every setting runs K
     # (convergence.realizations) realizations and is judged against the most
     # conservative one (results/knobs_summary.csv)
-    base: {cfl: 0.3, coefsound: 20}
+    base: {cfl: 0.4, coefsound: 20}

@@ -61,7 +61,7 @@ def drift(rows):
     return rows[-k:, 0].mean() / rows[:k, 0].mean() - 1.0
 
 
-@pytest.mark.parametrize("cfl", [0.2, 0.3, 0.4])
+@pytest.mark.parametrize("cfl", [0.2, 0.3, 0.4, 0.5])
 def test_free_droplet_keeps_its_energy(cfl):
     """Trapezoid (the default), up to the largest accepted CFL: no energy drift beyond
     1 % over 24 periods (the bound: a tenth of what the midpoint rule gains at CFL 0.2,

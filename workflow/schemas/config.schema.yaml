@@ -70,12 +70,12 @@ properties:
         properties:
           case: {type: array, items: {type: integer, minimum: 0}, minItems: 2, maxItems: 2}
           dp_um: {type: integer, minimum: 500}
-          cfl: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.4}}
+          cfl: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.5}}
           coefsound: {type: array, items: {type: number, exclusiveMinimum: 0}}
           base:
             type: object
             properties:
-              cfl: {type: number, exclusiveMinimum: 0, maximum: 0.4}
+              cfl: {type: number, exclusiveMinimum: 0, maximum: 0.5}
               coefsound: {type: number, exclusiveMinimum: 0}
             required: [cfl, coefsound]
             additionalProperties: false
