@@ -10,6 +10,7 @@ import yaml
 
 from solver.analysis.convergence import (
     coarse_uncertainty,
+    gci_sampling_interval,
     knob_summary,
     ladder_table,
     observed_order,
@@ -57,6 +58,55 @@ def test_oscillatory_and_converged_sequences_are_flagged():
     res = observed_order([1, 2, 4], [1.0, 1.0, 1.2])
     assert res["kind"] == "converged" and res["gci"] == 0.0
     assert math.isnan(observed_order([1, 2, 4], [1.0, 2.0, 2.1])["gci"])  # diverging
+
+
+LADDER = np.array([0.005, 0.008333, 0.0125])  # the default ladder's three finest levels
+
+
+def test_gci_interval_collapses_without_spread():
+    """Levels with no realization spread: every draw is the ladder itself, so the
+    interval of the order and of the GCI is the point value (the companion below shows it
+    can widen)."""
+    f = 0.04 + 3.0 * LADDER**2
+    point = observed_order(LADDER, f, 2.0)
+    res = gci_sampling_interval(LADDER, f, [0.0, 0.0, 0.0], [3, 3, 3], 2.0, draws=200)
+    assert res["order_ci"] == pytest.approx((point["p"], point["p"]), rel=1e-9)
+    assert res["uncertainty_ci"] == pytest.approx((point["uncertainty"],) * 2, rel=1e-9)
+    assert res["monotone_fraction"] == 1.0
+
+
+def test_gci_interval_recovers_the_order_when_the_spread_is_small():
+    """A second-order ladder whose level means are known to 0.25 % of the finest
+    difference (K = 3: the t draws with 2 degrees of freedom reach 4.3 standard errors
+    at 95 %, about 1 % of e21): the ratio of the level differences moves by ~2 %, the
+    order by ~0.05, so its 95 % interval lies within 2 +- 0.1, and every draw is
+    monotone."""
+    f = 0.04 + 3.0 * LADDER**2
+    sd = 0.0025 * (f[1] - f[0]) * math.sqrt(3)  # standard error of a mean: 0.25 % of e21
+    res = gci_sampling_interval(LADDER, f, [sd] * 3, [3, 3, 3], 2.0)
+    lo, hi = res["order_ci"]
+    assert 1.9 < lo < 2.0 < hi < 2.1
+    assert res["monotone_fraction"] == 1.0
+
+
+def test_gci_interval_widens_when_the_spread_matches_the_level_differences():
+    """The study's situation: the two finest means 4 mm apart, each with a standard
+    error of 1.4 mm (K = 3, s = 2.4 mm), so their difference has a standard error of
+    about half itself. At 95 % that difference ranges from about zero to twice itself,
+    and the GCI, proportional to it at a fixed order, must range at least from half to
+    twice the point value; some draws are no longer monotone."""
+    f = np.array([0.0426, 0.0468, 0.0548])
+    point = observed_order(LADDER, f, 2.0)
+    res = gci_sampling_interval(LADDER, f, [0.0024] * 3, [3, 3, 3], 2.0)
+    lo, hi = res["uncertainty_ci"]
+    assert lo < 0.5 * point["uncertainty"] and hi > 2.0 * point["uncertainty"]
+    assert 0.3 < res["monotone_fraction"] < 0.99
+
+
+def test_gci_interval_needs_a_spread_at_every_level():
+    f = 0.04 + 3.0 * LADDER**2
+    res = gci_sampling_interval(LADDER, f, [np.nan] * 3, [1, 1, 1], 2.0)
+    assert all(math.isnan(v) for v in (*res["order_ci"], *res["uncertainty_ci"]))
 
 
 def test_spread_uncertainty_spans_every_finer_level():

@@ -209,6 +209,9 @@ def test_convergence_target_on_a_tiny_ladder(finished):
         expected = {"monotone", "divergent"}  # divergent: no positive order solves it
     assert gci.kind[0] in expected
     assert np.isfinite(gci.uncertainty[0]) == (gci.kind[0] != "divergent")
+    # the GCI's sampling interval from the levels' spread (K = 2 a level here)
+    assert 0.0 <= gci.monotone_fraction[0] <= 1.0
+    assert gci.uncertainty_ci_low[0] <= gci.uncertainty_ci_high[0]
     knobs = pd.read_csv(res / "knobs.csv")
     assert len(knobs) == 2 * 2 and sorted(set(knobs.realization)) == [0, 1]
     assert knobs.seed.nunique() == 4  # every run its own sample

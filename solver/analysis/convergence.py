@@ -161,15 +161,53 @@ def ladder_summary(table, confidence=0.95):
     return pd.DataFrame(rows)
 
 
-def gci_table(table, formal_order=None):
+def gci_sampling_interval(h, mean, std, realizations, formal_order=None, confidence=0.95,
+                          draws=2000, seed=0):
+    """How far the observed order and the GCI move with the realizations: each level's
+    ensemble mean is redrawn from its sampling distribution, mean + t_(K-1) s / sqrt(K)
+    (Student t, K realizations, spread s), the three finest levels' order and absolute
+    GCI recomputed, and the central `confidence` interval of each returned, with the
+    fraction of draws that are monotone. A GCI whose interval spans a factor of several is
+    the levels' noise, not the discretisation error. NaN where a level has no spread
+    (K = 1)."""
+    std, realizations = np.asarray(std, dtype=float), np.asarray(realizations, dtype=float)
+    nan = {"order_ci": (math.nan, math.nan), "uncertainty_ci": (math.nan, math.nan),
+           "monotone_fraction": math.nan}
+    if np.any(realizations < 2) or not np.all(np.isfinite(std)):
+        return nan
+    rng = np.random.default_rng(seed)
+    scale = std / np.sqrt(realizations)
+    shifts = rng.standard_t(realizations - 1.0, size=(draws, len(h))) * scale
+    orders, gcis, monotone = [], [], 0
+    for shift in shifts:
+        res = observed_order(h, np.asarray(mean, dtype=float) + shift, formal_order)
+        monotone += res["kind"] == "monotone"
+        # a divergent draw has no order and an unbounded error: it counts as infinite
+        orders.append(res["p"] if res["kind"] != "divergent" else math.inf)
+        gcis.append(res["uncertainty"] if math.isfinite(res["uncertainty"]) else math.inf)
+    q = (0.5 - 0.5 * confidence, 0.5 + 0.5 * confidence)
+    # quantiles that are draws (no interpolation), so that an infinite one stays infinite
+    return {"order_ci": tuple(float(v) for v in np.quantile(orders, q, method="inverted_cdf")),
+            "uncertainty_ci": tuple(float(v) for v in
+                                    np.quantile(gcis, q, method="inverted_cdf")),
+            "monotone_fraction": monotone / draws}
+
+
+def gci_table(table, formal_order=None, confidence=0.95):
     """Observed order and GCI of the (ensemble-mean) max scour depth per case from the
     three finest levels, with the ensemble spread and sampling uncertainty of the finest
-    level beside it where the table has them (ladder_summary)."""
+    level beside it where the table has them (ladder_summary), and the sampling interval
+    of the order and the GCI (gci_sampling_interval) where it has every level's spread."""
     rows = []
     for case, group in table.groupby("case"):
         if len(group) < 3:
             continue
         res = observed_order(group.dp.values, group.max_scour_depth.values, formal_order)
+        spread = gci_sampling_interval(
+            group.dp.values, group.max_scour_depth.values,
+            group.get("max_scour_depth_std", pd.Series(np.nan, index=group.index)).values,
+            group.get("realizations", pd.Series(1, index=group.index)).values,
+            formal_order, confidence)
         f1, f2, f3 = res["f"]
         finest = group.loc[group.dp.idxmin()]
         rows.append({"case": case, **{k: float(group[k].iloc[0]) for k in
@@ -181,7 +219,12 @@ def gci_table(table, formal_order=None):
                      "f1": f1, "f2": f2, "f3": f3,  # the three finest values, finest first
                      "ensemble_std_finest": finest.get("max_scour_depth_std", np.nan),
                      "sampling_uncertainty_finest": finest.get("sampling_uncertainty",
-                                                               np.nan)})
+                                                               np.nan),
+                     "order_ci_low": spread["order_ci"][0],
+                     "order_ci_high": spread["order_ci"][1],
+                     "uncertainty_ci_low": spread["uncertainty_ci"][0],
+                     "uncertainty_ci_high": spread["uncertainty_ci"][1],
+                     "monotone_fraction": spread["monotone_fraction"]})
     return pd.DataFrame(rows)
 
 
