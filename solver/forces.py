@@ -9,9 +9,10 @@ evaluation is computed, as DualSPHysics does.
 Vectorised: the loop over a's neighbours has no branch (every choice is a select), no
 division check (error_model="numpy") and no float max (the time-step signal is reduced
 as the integer bits of a non-negative float, which order the same way), so LLVM runs it
-over 4 neighbours at a time (AVX2); per-particle quantities the pairs need (V_b, tau_b/rho_b^2,
-the velocity and viscosity a neighbour shows) are gathered once per evaluation
-(`gather_fields`). docs/performance.md has what each of these choices gained.
+over 4 neighbours at a time (AVX2); what a neighbour contributes (its position, V_b, rho_b,
+p_b, tau_b/rho_b^2, the velocity and viscosity it shows) is written once per evaluation
+into one row of a record a particle (`gather_fields`), so a pair reads one place in
+memory, not twelve arrays. docs/performance.md has what each of these choices gained.
 
 Viscous term (choice (i) of docs/model.md section 4, the Morris / Lo & Shao operator):
     sum_b m_b (mu_a + mu_b) / (rho_a rho_b) * (r_ab . grad W) / (r^2 + eta^2) * u_ab,
@@ -115,36 +116,49 @@ def hydrostatic_density_difference(dz, rho0, gamma, g_abs, c0):
     return rho0 * s * ig * (1.0 + s * (ig - 1.0) * (0.5 + s * (ig - 2.0) / 6.0))
 
 
+# columns of the record a particle shows its neighbours in one evaluation (`shown`)
+(SHOWN_X, SHOWN_Z, SHOWN_VX, SHOWN_VZ, SHOWN_VOL, SHOWN_RHO, SHOWN_PRESS, SHOWN_KIND,
+ SHOWN_MU, SHOWN_SXX, SHOWN_SXZ, SHOWN_SZZ) = range(12)
+SHOWN_FIELDS = 12
+
+
 @njit(parallel=True, cache=True)
-def gather_fields(rho, mass, vx, vz, ghost_vx, ghost_vz, mu, tau_xx, tau_xz, tau_zz,
-                  phase, is_fluid, frozen, vol, kind, mu_seen, seen_vx, seen_vz,
-                  sxx, sxz, szz):
-    """What a particle shows its neighbours in one evaluation: V = m / rho; its phase, or
-    -1 for a boundary particle (kind); the viscosity a neighbour pairs with, or -1 where
-    the neighbour must take its own (a wall, a held sediment particle); the velocity of
-    the viscous term and the velocity gradient (the no-slip ghost velocity for a wall);
-    tau / rho^2 of the SPS stress."""
+def gather_fields(x, z, rho, press, mass, vx, vz, ghost_vx, ghost_vz, mu, tau_xx, tau_xz,
+                  tau_zz, phase, is_fluid, frozen, shown):
+    """What a particle shows its neighbours in one evaluation, one row of `shown` a
+    particle (the pair loop reads a neighbour's fields from one place in memory, not
+    from twelve arrays): position, V = m / rho, rho, p; its phase, or -1 for a boundary
+    particle (kind); the viscosity a neighbour pairs with, or -1 where the neighbour
+    must take its own (a wall, a held sediment particle); the velocity of the viscous
+    term and the velocity gradient (the no-slip ghost velocity for a wall); tau / rho^2
+    of the SPS stress."""
     for b in prange(rho.shape[0]):
         inv = 1.0 / rho[b]
-        vol[b] = mass[b] * inv
         fluid = is_fluid[b]
-        kind[b] = phase[b] if fluid else -1.0
-        mu_seen[b] = mu[b] if fluid and not frozen[b] else -1.0
-        seen_vx[b] = vx[b] if fluid else ghost_vx[b]
-        seen_vz[b] = vz[b] if fluid else ghost_vz[b]
-        sxx[b] = tau_xx[b] * inv * inv
-        sxz[b] = tau_xz[b] * inv * inv
-        szz[b] = tau_zz[b] * inv * inv
+        row = shown[b]
+        row[SHOWN_X] = x[b]
+        row[SHOWN_Z] = z[b]
+        row[SHOWN_VX] = vx[b] if fluid else ghost_vx[b]
+        row[SHOWN_VZ] = vz[b] if fluid else ghost_vz[b]
+        row[SHOWN_VOL] = mass[b] * inv
+        row[SHOWN_RHO] = rho[b]
+        row[SHOWN_PRESS] = press[b]
+        row[SHOWN_KIND] = phase[b] if fluid else -1.0
+        row[SHOWN_MU] = mu[b] if fluid and not frozen[b] else -1.0
+        row[SHOWN_SXX] = tau_xx[b] * inv * inv
+        row[SHOWN_SXZ] = tau_xz[b] * inv * inv
+        row[SHOWN_SZZ] = tau_zz[b] * inv * inv
 
 
 @njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
-             sxx, sxz, szz, rho0_phase, table, count, grid, prm,
+def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid, prm,
              drho, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out, ghost_vz_out, cv):
     """One force evaluation over the neighbour list (table, count); writes drho/dt,
     acceleration, velocity gradient, max_b |h u_ab.r_ab/(r^2+eta^2)| (for the time step)
     of every particle, the no-slip ghost velocity of every boundary particle and the
-    sediment volume fraction c_v = sum_sed V_b W_ab / sum_fluid V_b W_ab of sediment."""
+    sediment volume fraction c_v = sum_sed V_b W_ab / sum_fluid V_b W_ab of sediment.
+    A particle's own values come from its arrays, a neighbour's from its row of `shown`
+    (gather_fields)."""
     n = x.shape[0]
     h = prm.h
     alpha = prm.alpha
@@ -163,19 +177,20 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
         rhoa = rho[a]
         m = count[a]
         cont = 0.0
-        if kind[a] < 0.0:
+        own = shown[a]
+        if own[SHOWN_KIND] < 0.0:
             # a boundary particle evolves its density and gathers the fluid velocity
             # around it for the no-slip ghost velocity (its list holds fluid only)
             w_sum = 0.0
             wu_sum = 0.0
             ww_sum = 0.0
             for k in range(m):
-                b = table[a, k]
-                dx, dz, r2, q, t = pair_geometry(xa, za, x[b], z[b], period, inv_period,
-                                                 inv_h, support2)
-                ub = seen_vx[b]  # = vx[b]: the list of a boundary particle holds fluid only
-                wb = seen_vz[b]
-                cont += vol[b] * fac0 * t * t * t * ((vxa - ub) * dx + (vza - wb) * dz)
+                nb = shown[table[a, k]]
+                dx, dz, r2, q, t = pair_geometry(xa, za, nb[SHOWN_X], nb[SHOWN_Z], period,
+                                                 inv_period, inv_h, support2)
+                ub = nb[SHOWN_VX]  # = vx[b]: the list of a boundary particle holds fluid only
+                wb = nb[SHOWN_VZ]
+                cont += nb[SHOWN_VOL] * fac0 * t * t * t * ((vxa - ub) * dx + (vza - wb) * dz)
                 w = alpha * t * t * t * t * (2.0 * q + 1.0)
                 w_sum += w
                 wu_sum += w * ub
@@ -193,20 +208,20 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
             cv[a] = 0.0
             continue
         pa = press[a]
-        ka = kind[a]
+        ka = own[SHOWN_KIND]
         ph = int(ka)
         mua = mu[a]
         inv_rhoa = 1.0 / rhoa
-        txa = sxx[a]
-        txza = sxz[a]
-        tza = szz[a]
+        txa = own[SHOWN_SXX]
+        txza = own[SHOWN_SXZ]
+        tza = own[SHOWN_SZZ]
         rho0a = rho0_phase[ph]
         # artificial viscosity is a water option; sediment always uses its rheology
         laminar_a = prm.laminar or ph != 0
         lam = 1.0 if laminar_a else 0.0
         av = 0.0 if laminar_a else prm.alpha_visc * prm.c0
         sed_a = prm.track_fraction and ph == prm.sediment_phase
-        cv_all = alpha * vol[a]  # V_a W(0): c_v includes the particle itself
+        cv_all = alpha * own[SHOWN_VOL]  # V_a W(0): c_v includes the particle itself
         cv_sed = cv_all
         diff = 0.0
         fx = 0.0
@@ -217,17 +232,18 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
         dwdz = 0.0
         sig_bits = 0
         for k in range(m):
-            b = table[a, k]
-            dx, dz, r2, q, t = pair_geometry(xa, za, x[b], z[b], period, inv_period,
-                                             inv_h, support2)
+            nb = shown[table[a, k]]
+            dx, dz, r2, q, t = pair_geometry(xa, za, nb[SHOWN_X], nb[SHOWN_Z], period,
+                                             inv_period, inv_h, support2)
             inside = t > 0.0
             f = fac0 * t * t * t  # grad_a W_ab = f * r_ab
-            volb = vol[b]
-            rhob = rho[b]
-            kb = kind[b]
+            volb = nb[SHOWN_VOL]
+            rhob = nb[SHOWN_RHO]
+            pb = nb[SHOWN_PRESS]
+            kb = nb[SHOWN_KIND]
             fluid_b = kb >= 0.0
-            ub = seen_vx[b]
-            wb = seen_vz[b]
+            ub = nb[SHOWN_VX]
+            wb = nb[SHOWN_VZ]
             # continuity sees a wall at rest; the viscous terms its no-slip ghost velocity
             cont += volb * f * ((vxa - (ub if fluid_b else 0.0)) * dx
                                 + (vza - (wb if fluid_b else 0.0)) * dz)
@@ -241,8 +257,8 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
             mu_ab = h * (dvx * dx + dvz * dz) * ieta
             sig_bits = max(sig_bits, float_bits(abs(mu_ab) if inside else 0.0))
             vr = volb * inv_rhoa * f  # m_b / (rho_a rho_b) * f
-            fx -= vr * (pa + press[b]) * dx
-            fz -= vr * (pa + press[b]) * dz
+            fx -= vr * (pa + pb) * dx
+            fz -= vr * (pa + pb) * dz
             # velocity gradient du^i/dx^j = sum_b V_b (u_b - u_a)^i dW/dx^j
             vf = volb * f
             dudx -= vf * dvx * dx
@@ -250,7 +266,7 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
             dwdx -= vf * dvz * dx
             dwdz -= vf * dvz * dz
             # a wall and a held (rigid unyielded) sediment particle take mu_a
-            mub = mu_seen[b] if mu_seen[b] >= 0.0 else mua
+            mub = nb[SHOWN_MU] if nb[SHOWN_MU] >= 0.0 else mua
             mu2 = 4.0 * mua * mub / (mua + mub) if prm.harmonic_mean else mua + mub
             visc = lam * vr * mu2 * (1.0 if fluid_b else prm.wall_viscosity)
             visc = visc * r2 / (r2 + prm.viscous_eta2) if prm.viscous_eta2 > 0.0 else visc
@@ -261,9 +277,9 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
             fx -= mf * pi_ab * dx
             fz -= mf * pi_ab * dz
             # SPS stress (zero where SPS is off, for sediment and for walls)
-            sx = txa + sxx[b]
-            sxz_ab = txza + sxz[b]
-            sz = tza + szz[b]
+            sx = txa + nb[SHOWN_SXX]
+            sxz_ab = txza + nb[SHOWN_SXZ]
+            sz = tza + nb[SHOWN_SZZ]
             fx += mf * (sx * dx + sxz_ab * dz)
             fz += mf * (sxz_ab * dx + sz * dz)
             # delta-SPH within one phase only (S4), r_ba . grad_a W = -f r^2
@@ -282,28 +298,31 @@ def interact(x, z, vx, vz, rho, press, mu, vol, kind, mu_seen, seen_vx, seen_vz,
 
 
 @njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def continuity_change(x, z, rho, vol, wx, wz, table, count, grid, prm, drho):
+def continuity_change(shown, wx, wz, table, count, grid, prm, drho):
     """Adds to drho/dt the continuity term (S3) of a velocity change (wx, wz) of every
-    particle, rho_a sum_b V_b (w_a - w_b) . grad_a W_ab, over the same neighbour list and
-    positions as the evaluation it corrects (the term is linear in the velocities)."""
+    particle, rho_a sum_b V_b (w_a - w_b) . grad_a W_ab, over the same neighbour list,
+    positions and volumes (`shown`) as the evaluation it corrects (the term is linear in
+    the velocities)."""
     h = prm.h
     fac0 = -5.0 * prm.alpha / (h * h)
     inv_h = 1.0 / h
     support2 = prm.support2
     period = grid.period
     inv_period = grid.inv_period
-    for a in prange(x.shape[0]):
-        xa = x[a]
-        za = z[a]
+    for a in prange(shown.shape[0]):
+        xa = shown[a, SHOWN_X]
+        za = shown[a, SHOWN_Z]
         wxa = wx[a]
         wza = wz[a]
         cont = 0.0
         for k in range(count[a]):
             b = table[a, k]
-            dx, dz, r2, q, t = pair_geometry(xa, za, x[b], z[b], period, inv_period,
-                                             inv_h, support2)
-            cont += vol[b] * fac0 * t * t * t * ((wxa - wx[b]) * dx + (wza - wz[b]) * dz)
-        drho[a] += rho[a] * cont
+            nb = shown[b]
+            dx, dz, r2, q, t = pair_geometry(xa, za, nb[SHOWN_X], nb[SHOWN_Z], period,
+                                             inv_period, inv_h, support2)
+            cont += nb[SHOWN_VOL] * fac0 * t * t * t * ((wxa - wx[b]) * dx
+                                                        + (wza - wz[b]) * dz)
+        drho[a] += shown[a, SHOWN_RHO] * cont
 
 
 @njit(parallel=True, cache=True)

@@ -24,6 +24,7 @@ import numpy as np
 from numba import njit, prange
 
 from .eos import pressure
+from .forces import SHOWN_VX, SHOWN_VZ
 
 
 @njit(parallel=True, cache=True)
@@ -84,22 +85,21 @@ def corrector(x, z, vx, vz, rho, press, is_fluid, frozen, phase, drho, ax, az,
 
 
 @njit(parallel=True, cache=True)
-def midstep_velocity_change(vx_n, vz_n, ax, az, seen_vx, seen_vz, is_fluid, frozen, dt,
-                            wx, wz):
+def midstep_velocity_change(vx_n, vz_n, ax, az, shown, is_fluid, frozen, dt, wx, wz):
     """(u(n) + u(n+1))/2 - u' of every particle, u' the velocity the half-step
-    evaluation's continuity saw: a held particle stays at rest over the step, a boundary
-    particle is at rest (its continuity term already takes u = 0)."""
+    evaluation's continuity saw (its row of `shown`): a held particle stays at rest over
+    the step, a boundary particle is at rest (its continuity term already takes u = 0)."""
     half = 0.5 * dt
     for a in prange(vx_n.shape[0]):
         if not is_fluid[a]:
             wx[a] = 0.0
             wz[a] = 0.0
         elif frozen[a]:
-            wx[a] = -seen_vx[a]
-            wz[a] = -seen_vz[a]
+            wx[a] = -shown[a, SHOWN_VX]
+            wz[a] = -shown[a, SHOWN_VZ]
         else:
-            wx[a] = vx_n[a] + half * ax[a] - seen_vx[a]
-            wz[a] = vz_n[a] + half * az[a] - seen_vz[a]
+            wx[a] = vx_n[a] + half * ax[a] - shown[a, SHOWN_VX]
+            wz[a] = vz_n[a] + half * az[a] - shown[a, SHOWN_VZ]
 
 
 @njit(cache=True)

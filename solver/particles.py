@@ -4,6 +4,7 @@ import numpy as np
 from numba import njit, prange
 
 from .eos import density
+from .forces import SHOWN_FIELDS
 
 
 @njit(parallel=True, cache=True)
@@ -19,8 +20,6 @@ PERSISTENT_OTHER = ("phase", "is_fluid", "pid", "frozen")
 WORK = ("ghost_vx_out", "ghost_vz_out", "cv", "p_eff", "gamma_dot", "drho", "ax", "az",
         "gxx", "gxz", "gzx", "gzz", "visc_signal",
         "x_n", "z_n", "vx_n", "vz_n", "rho_n", "dvx_mid", "dvz_mid")
-# what a particle shows its neighbours in one force evaluation (forces.gather_fields)
-GATHERED = ("vol", "kind", "mu_seen", "seen_vx", "seen_vz", "sps_xx", "sps_xz", "sps_zz")
 
 
 class Particles:
@@ -46,8 +45,11 @@ class Particles:
         self.mu = model.mu[self.phase].astype(np.float64)
         for name in ("tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz"):
             setattr(self, name, np.zeros(n))
-        for name in WORK + GATHERED:
+        for name in WORK:
             setattr(self, name, np.zeros(n))
+        # what each particle shows its neighbours in one force evaluation, a row each
+        # (forces.gather_fields)
+        self.shown = np.zeros((n, SHOWN_FIELDS))
         self._spare = {}  # the buffers `reorder` permutes into
 
     def reorder(self, order):
@@ -62,9 +64,6 @@ class Particles:
             _take(current, order, target)
             spare[name] = current
             setattr(self, name, target)
-
-    def gathered(self):
-        return tuple(getattr(self, name) for name in GATHERED)
 
     def swap_ghost(self):
         """The ghost velocities gathered in this evaluation serve the next one."""

@@ -131,12 +131,12 @@ class Simulation:
     def evaluate(self):
         p, m, nl = self.p, self.model, self.neighbours
         t = wallclock.perf_counter()
-        gather_fields(p.rho, p.mass, p.vx, p.vz, p.ghost_vx, p.ghost_vz, p.mu,
-                      p.tau_xx, p.tau_xz, p.tau_zz, p.phase, p.is_fluid, p.frozen, *p.gathered())
-        interact(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.mu, *p.gathered(), m.rho0,
-                 nl.table, nl.count, self.grid, m.forces,
-                 p.drho, p.ax, p.az, p.gxx, p.gxz, p.gzx, p.gzz, p.visc_signal,
-                 p.ghost_vx_out, p.ghost_vz_out, p.cv)
+        gather_fields(p.x, p.z, p.rho, p.press, p.mass, p.vx, p.vz, p.ghost_vx, p.ghost_vz,
+                      p.mu, p.tau_xx, p.tau_xz, p.tau_zz, p.phase, p.is_fluid, p.frozen,
+                      p.shown)
+        interact(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.mu, p.shown, m.rho0, nl.table,
+                 nl.count, self.grid, m.forces, p.drho, p.ax, p.az, p.gxx, p.gxz, p.gzx,
+                 p.gzz, p.visc_signal, p.ghost_vx_out, p.ghost_vz_out, p.cv)
         p.swap_ghost()
         t = self._lap("forces", t)
         if m.sps:
@@ -218,11 +218,10 @@ class Simulation:
         self.evaluate()
         t = wallclock.perf_counter()
         if m.trapezoid_density:
-            midstep_velocity_change(p.vx_n, p.vz_n, p.ax, p.az, p.seen_vx, p.seen_vz,
-                                    p.is_fluid, p.frozen, dt, p.dvx_mid, p.dvz_mid)
-            continuity_change(p.x, p.z, p.rho, p.vol, p.dvx_mid, p.dvz_mid,
-                              self.neighbours.table, self.neighbours.count, self.grid,
-                              m.forces, p.drho)
+            midstep_velocity_change(p.vx_n, p.vz_n, p.ax, p.az, p.shown, p.is_fluid,
+                                    p.frozen, dt, p.dvx_mid, p.dvz_mid)
+            continuity_change(p.shown, p.dvx_mid, p.dvz_mid, self.neighbours.table,
+                              self.neighbours.count, self.grid, m.forces, p.drho)
             t = self._lap("forces", t)
         corrector(*args)
         self.t += dt

@@ -13,7 +13,7 @@ import pytest
 from helpers import max_nonnegative
 
 from solver.cells import counting_sort, make_grid
-from solver.forces import ForceParams, gather_fields, interact
+from solver.forces import SHOWN_FIELDS, ForceParams, gather_fields, interact
 from solver.kernel import alpha_d
 from solver.neighbours import NeighbourList
 
@@ -141,14 +141,14 @@ def solver_loop(c, prm, period, skin=0.05):
     nl = NeighbourList(len(order), width=8)  # too narrow on purpose: the list must widen
     nl.build(s["x"], s["z"], s["is_fluid"], cell_start, grid, radius)
     n = len(order)
-    gathered = [np.zeros(n) for _ in range(8)]
-    gather_fields(s["rho"], s["mass"], s["vx"], s["vz"], s["ghost_vx"], s["ghost_vz"], s["mu"],
-                  s["tau_xx"], s["tau_xz"], s["tau_zz"], s["phase"], s["is_fluid"], s["frozen"],
-                  *gathered)
+    shown = np.full((n, SHOWN_FIELDS), np.nan)  # every field the loop reads must be written
+    gather_fields(s["x"], s["z"], s["rho"], s["press"], s["mass"], s["vx"], s["vz"],
+                  s["ghost_vx"], s["ghost_vz"], s["mu"], s["tau_xx"], s["tau_xz"], s["tau_zz"],
+                  s["phase"], s["is_fluid"], s["frozen"], shown)
     names = ("drho", "ax", "az", "gxx", "gxz", "gzx", "gzz", "visc_signal", "ghost_vx_out",
              "ghost_vz_out", "cv")
     out = {k: np.full(n, np.nan) for k in names}
-    interact(s["x"], s["z"], s["vx"], s["vz"], s["rho"], s["press"], s["mu"], *gathered, RHO0,
+    interact(s["x"], s["z"], s["vx"], s["vz"], s["rho"], s["press"], s["mu"], shown, RHO0,
              nl.table, nl.count, grid, prm, *(out[k] for k in names))
     back = np.empty_like(order)
     back[order] = np.arange(n)

@@ -104,7 +104,7 @@ def test_continuity_change_is_the_continuity_of_the_velocity_change():
     after = rate(u[0] + w[0], u[1] + w[1])
     rate(*u)  # the gathered volumes of the state the pass corrects
     corrected = before.copy()
-    continuity_change(p.x, p.z, p.rho, p.vol, w[0], w[1], sim.neighbours.table,
+    continuity_change(p.shown, w[0], w[1], sim.neighbours.table,
                       sim.neighbours.count, sim.grid, sim.model.forces, corrected)
     scale = np.abs(after - before).max()
     assert scale > 0.0
