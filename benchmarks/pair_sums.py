@@ -10,10 +10,14 @@ the real pass, and must agree to round-off before they are timed. (Written out o
 statement a line, as in solver/forces.py: a chained `s0 = s1 = 0.0` or a tuple store
 kept LLVM from vectorising the gathered loop here, which then took 1.7 x as long.)
 
+A third kernel is the gathered one reading each neighbour's six fields from one row of
+a record (an (n, 8) array: one 64-byte cache line a neighbour) instead of six arrays,
+the layout of the solver's `shown` record (solver/forces.py).
+
     python benchmarks/pair_sums.py [--dp 0.0125] [--threads 1] [--repeats 5]
 
 Prints the median wall time of each kernel over the repeats (JIT excluded), the listed
-pairs and the ratio. docs/performance.md has the figures and the verdict.
+pairs and the ratios. docs/performance.md has the figures and the verdict.
 """
 
 import argparse
@@ -67,6 +71,60 @@ def gathered(x, z, vx, vz, press, vol, table, count, h, alpha, support2, out):
             s6 -= vf * dw * dz
             s7 += vol[b] * w
             s8 += vol[b] * w * du
+        out[a, 0] = s0
+        out[a, 1] = s1
+        out[a, 2] = s2
+        out[a, 3] = s3
+        out[a, 4] = s4
+        out[a, 5] = s5
+        out[a, 6] = s6
+        out[a, 7] = s7
+        out[a, 8] = s8
+
+
+ROW = 8  # columns of the record: x, z, vx, vz, p, V and two unused (64 bytes)
+
+
+@njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
+def gathered_rows(rec, table, count, h, alpha, support2, out):
+    """`gathered` with each neighbour's fields read from its row of the record."""
+    fac0 = -5.0 * alpha / (h * h)
+    inv_h = 1.0 / h
+    for a in prange(rec.shape[0]):
+        own = rec[a]
+        xa = own[0]
+        za = own[1]
+        ua = own[2]
+        wa = own[3]
+        pa = own[4]
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        s3 = 0.0
+        s4 = 0.0
+        s5 = 0.0
+        s6 = 0.0
+        s7 = 0.0
+        s8 = 0.0
+        for k in range(count[a]):
+            nb = rec[table[a, k]]
+            dx, dz, r2, q, t = pair_geometry(xa, za, nb[0], nb[1], 0.0, 0.0, inv_h, support2)
+            f = fac0 * t * t * t
+            w = alpha * t * t * t * t * (2.0 * q + 1.0)
+            volb = nb[5]
+            vf = volb * f
+            du = ua - nb[2]
+            dw = wa - nb[3]
+            s0 += vf * (du * dx + dw * dz)
+            pp = vf * (pa + nb[4])
+            s1 -= pp * dx
+            s2 -= pp * dz
+            s3 -= vf * du * dx
+            s4 -= vf * du * dz
+            s5 -= vf * dw * dx
+            s6 -= vf * dw * dz
+            s7 += volb * w
+            s8 += volb * w * du
         out[a, 0] = s0
         out[a, 1] = s1
         out[a, 2] = s2
@@ -201,10 +259,17 @@ def main():
     half, half_count = half_list(nl.table, nl.count)
     out_g = np.zeros((p.n, FIELDS))
     out_s = np.zeros((p.n, FIELDS))
+    out_r = np.zeros((p.n, FIELDS))
+    rec = np.zeros((p.n, ROW))
+    for column, field in enumerate(common):
+        rec[:, column] = field
     acc = np.zeros((max(1, args.threads), p.n, FIELDS))
 
     def run_gathered():
         gathered(*common, nl.table, nl.count, *consts, out_g)
+
+    def run_rows():
+        gathered_rows(rec, nl.table, nl.count, *consts, out_r)
 
     def run_symmetric():
         symmetric(*common, half, half_count, *consts, acc)
@@ -212,19 +277,25 @@ def main():
 
     t0 = time.perf_counter()
     run_gathered()
+    run_rows()
     run_symmetric()
     jit = time.perf_counter() - t0
     scale = np.abs(out_g).max(axis=0)
     err = (np.abs(out_s - out_g).max(axis=0) / scale).max()
     assert err < 1e-10, f"the two kernels disagree: {err:.2e} of the largest value"
+    err_r = (np.abs(out_r - out_g).max(axis=0) / scale).max()
+    assert err_r < 1e-12, f"the record layout changed the sums by {err_r:.2e}"
     tg = median_time(run_gathered, args.repeats)
+    tr = median_time(run_rows, args.repeats)
     ts = median_time(run_symmetric, args.repeats)
     print(f"study_case dp {args.dp} m at t = {sim.t:.3f} s: {p.n} particles, "
           f"{int(nl.count.sum())} listed pairs (each twice), {args.threads} thread(s), "
           f"JIT {jit:.1f} s (excluded)")
     print(f"gathered  {tg * 1e6:8.1f} us")
+    print(f"rows      {tr * 1e6:8.1f} us (gathered, the fields in one record)")
     print(f"symmetric {ts * 1e6:8.1f} us (incl. the reduction)")
-    print(f"symmetric / gathered = {ts / tg:.2f}; largest disagreement {err:.1e}")
+    print(f"symmetric / gathered = {ts / tg:.2f}; largest disagreement {err:.1e}; "
+          f"gathered / rows = {tg / tr:.2f} (disagreement {err_r:.1e})")
 
 
 if __name__ == "__main__":
