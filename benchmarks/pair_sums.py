@@ -87,7 +87,10 @@ ROW = 8  # columns of the record: x, z, vx, vz, p, V and two unused (64 bytes)
 
 @njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
 def gathered_rows(rec, table, count, h, alpha, support2, out):
-    """`gathered` with each neighbour's fields read from its row of the record."""
+    """`gathered` with each neighbour's fields read from its row of the record. The sums
+    are written out again, not shared through a helper, on purpose: the two kernels must
+    differ only in where a field is loaded from, and a helper returning the nine terms as
+    a tuple kept LLVM from vectorising the loop (module docstring)."""
     fac0 = -5.0 * alpha / (h * h)
     inv_h = 1.0 / h
     for a in prange(rec.shape[0]):
