@@ -152,8 +152,10 @@ def gather_fields(x, z, rho, press, mass, vx, vz, ghost_vx, ghost_vz, mu, tau_xx
 
 @njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
 def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid, prm,
-             drho, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out, ghost_vz_out, cv):
-    """One force evaluation over the neighbour list (table, count); writes drho/dt,
+             drho, diffusion, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out,
+             ghost_vz_out, cv):
+    """One force evaluation over the neighbour list (table, count); writes drho/dt (and
+    its delta-SPH part alone, `diffusion`),
     acceleration, velocity gradient, max_b |h u_ab.r_ab/(r^2+eta^2)| (for the time step)
     of every particle, the no-slip ghost velocity of every boundary particle and the
     sediment volume fraction c_v = sum_sed V_b W_ab / sum_fluid V_b W_ab of sediment.
@@ -196,6 +198,7 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid
                 wu_sum += w * ub
                 ww_sum += w * wb
             drho[a] = rhoa * cont
+            diffusion[a] = 0.0
             ax[a] = 0.0
             az[a] = 0.0
             ghost_vx_out[a] = -wu_sum / w_sum if w_sum > 0.0 else 0.0
@@ -286,7 +289,8 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid
             drh = rhob - rhoa - hydrostatic * hydrostatic_density_difference(
                 dz, rho0a, prm.gamma, g_abs, prm.c0)
             diff -= volb * drh * f * r2 * ieta if same else 0.0
-        drho[a] = rhoa * cont + prm.delta_coef * diff
+        diffusion[a] = prm.delta_coef * diff
+        drho[a] = rhoa * cont + diffusion[a]
         ax[a] = fx + prm.body_x
         az[a] = fz + prm.gravity_z
         gxx[a] = dudx
@@ -323,6 +327,40 @@ def continuity_change(shown, wx, wz, table, count, grid, prm, drho):
             cont += nb[SHOWN_VOL] * fac0 * t * t * t * ((wxa - wx[b]) * dx
                                                         + (wza - wz[b]) * dz)
         drho[a] += shown[a, SHOWN_RHO] * cont
+
+
+# columns of the record a particle shows its neighbours in the leapfrog's density pass
+# (integrator.leapfrog_kick): position at the middle of the drift, u(n+1/2), and V there
+(DRIFT_X, DRIFT_Z, DRIFT_VX, DRIFT_VZ, DRIFT_VOL, DRIFT_RHO) = range(6)
+DRIFT_FIELDS = 6
+
+
+@njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
+def half_step_density_rate(drift, diffusion, table, count, grid, prm, out):
+    """The leapfrog's density rate at the middle of its drift (solver/integrator.py): the
+    continuity term (S3) of u(n+1/2) at r + dt/2 u(n+1/2), with rho and V there (`drift`,
+    a row a particle), plus the evaluation's delta-SPH term. Same neighbour list as the
+    evaluation; walls and held particles have u = 0."""
+    h = prm.h
+    fac0 = -5.0 * prm.alpha / (h * h)
+    inv_h = 1.0 / h
+    support2 = prm.support2
+    period = grid.period
+    inv_period = grid.inv_period
+    for a in prange(drift.shape[0]):
+        own = drift[a]
+        xa = own[DRIFT_X]
+        za = own[DRIFT_Z]
+        uxa = own[DRIFT_VX]
+        uza = own[DRIFT_VZ]
+        cont = 0.0
+        for k in range(count[a]):
+            nb = drift[table[a, k]]
+            dx, dz, r2, q, t = pair_geometry(xa, za, nb[DRIFT_X], nb[DRIFT_Z], period,
+                                             inv_period, inv_h, support2)
+            cont += nb[DRIFT_VOL] * fac0 * t * t * t * ((uxa - nb[DRIFT_VX]) * dx
+                                                        + (uza - nb[DRIFT_VZ]) * dz)
+        out[a] = own[DRIFT_RHO] * cont + diffusion[a]
 
 
 @njit(parallel=True, cache=True)

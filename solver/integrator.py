@@ -24,7 +24,16 @@ import numpy as np
 from numba import njit, prange
 
 from .eos import pressure
-from .forces import SHOWN_VX, SHOWN_VZ
+from .forces import (
+    DRIFT_RHO,
+    DRIFT_VOL,
+    DRIFT_VX,
+    DRIFT_VZ,
+    DRIFT_X,
+    DRIFT_Z,
+    SHOWN_VX,
+    SHOWN_VZ,
+)
 
 
 @njit(parallel=True, cache=True)
@@ -144,3 +153,72 @@ def check_state(x, z, rho, phase, is_fluid, rho0_phase, lo, hi, max_error):
         if is_fluid[a] and abs(ratio - 1.0) > max_error:
             return a, 3
     return -1, 0
+
+
+# -- leapfrog (physics.integrator = leapfrog): one force evaluation a step -------------
+# Kick-drift-kick:
+#   u(n+1/2) = u(n) + dt/2 a(n)
+#   r(n+1) = r(n) + dt u(n+1/2)
+#   rho(n+1) = rho(n) + dt drho(n+1/2)
+#   (the evaluation at n+1)
+#   u(n+1) = u(n+1/2) + dt/2 a(n+1)
+# drho(n+1/2) is the density rate at the middle of the drift, r(n) + dt/2 u(n+1/2), with
+# u(n+1/2) (forces.half_step_density_rate). The pairs (r, u) and (rho, u), a sound wave's,
+# are then both advanced by the Stoermer-Verlet rule, as by the Symplectic step with the
+# trapezoidal density rate, to second order, and a(n+1) serves the next step's first kick.
+# The velocity-dependent forces of the evaluation at n+1 (viscosity, SPS, the walls'
+# ghost velocity, the bed's wall law, the hold test) see the predicted
+# u(n+1/2) + dt/2 a(n): a first-order lag in the dissipative terms only.
+
+
+@njit(parallel=True, cache=True)
+def leapfrog_kick(vx, vz, ax, az, is_fluid, frozen, half_dt, ux, uz):
+    """(ux, uz) = (vx, vz) + half_dt (ax, az); zero for held and boundary particles."""
+    for a in prange(vx.shape[0]):
+        if frozen[a] or not is_fluid[a]:
+            ux[a] = 0.0
+            uz[a] = 0.0
+        else:
+            ux[a] = vx[a] + half_dt * ax[a]
+            uz[a] = vz[a] + half_dt * az[a]
+
+
+@njit(parallel=True, cache=True)
+def drift_midpoints(x, z, vx_half, vz_half, rho, drho, mass, dt, drift):
+    """Each particle's row of forces.half_step_density_rate: r + dt/2 u(n+1/2), u(n+1/2),
+    and V, rho at rho + dt/2 drho."""
+    half = 0.5 * dt
+    for a in prange(x.shape[0]):
+        row = drift[a]
+        r = rho[a] + half * drho[a]
+        row[DRIFT_X] = x[a] + half * vx_half[a]
+        row[DRIFT_Z] = z[a] + half * vz_half[a]
+        row[DRIFT_VX] = vx_half[a]
+        row[DRIFT_VZ] = vz_half[a]
+        row[DRIFT_VOL] = mass[a] / r
+        row[DRIFT_RHO] = r
+
+
+@njit(parallel=True, cache=True)
+def leapfrog_drift(x, z, vx, vz, rho, press, is_fluid, frozen, phase, drho_half, ax, az,
+                   vx_half, vz_half, rho0_phase, b_phase, gamma, dt, periodic, x_lo, period):
+    """r(n+1), rho(n+1) and p(n+1); vx / vz become the predicted u(n+1) that the
+    evaluation at n+1 shows. A boundary particle's density is clamped at rho0."""
+    half = 0.5 * dt
+    for a in prange(x.shape[0]):
+        k = phase[a]
+        r = rho[a] + dt * drho_half[a]
+        if frozen[a]:
+            vx[a] = 0.0
+            vz[a] = 0.0
+        elif is_fluid[a]:
+            x[a] = x[a] + dt * vx_half[a]
+            z[a] = z[a] + dt * vz_half[a]
+            if periodic:
+                x[a] = x_lo + (x[a] - x_lo) % period
+            vx[a] = vx_half[a] + half * ax[a]
+            vz[a] = vz_half[a] + half * az[a]
+        else:
+            r = max(r, rho0_phase[k])
+        rho[a] = r
+        press[a] = pressure(r, rho0_phase[k], b_phase[k], gamma)

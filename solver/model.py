@@ -29,6 +29,7 @@ class Model:
     rheology: RheologyParams | None  # None: no sediment in the scene
     cfl: float
     trapezoid_density: bool  # the corrector's density rate with (u + u(n+1))/2
+    leapfrog: bool  # one force evaluation a step (physics.integrator = leapfrog)
     sps: bool
     sps_cs_delta2: float
     sps_ci_delta2: float
@@ -137,6 +138,7 @@ def build_model(values) -> Model:
     return Model(dp=dp, h=h, c0=c0, gamma=gamma, gravity_z=g, rho0=rho0, b=b, mu=mu,
                  phase_names=("water", "sediment"), forces=fp, rheology=rheology,
                  cfl=ph["cfl"], trapezoid_density=ph["density_update"] == "trapezoid",
+                 leapfrog=ph["integrator"] == "leapfrog",
                  sps=ph["sps"],
                  sps_cs_delta2=(ph["sps_cs"] * dp) ** 2, sps_ci_delta2=ph["sps_ci"] * dp * dp,
                  density_limits=(lo, hi), density_error_limit=ph["density_error_limit"],

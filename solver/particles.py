@@ -4,7 +4,7 @@ import numpy as np
 from numba import njit, prange
 
 from .eos import density
-from .forces import SHOWN_FIELDS
+from .forces import DRIFT_FIELDS, SHOWN_FIELDS
 
 
 @njit(parallel=True, cache=True)
@@ -14,12 +14,14 @@ def _take(source, order, target):
 
 # arrays that carry state from step to step (permuted on every reorder)
 PERSISTENT_FLOAT = ("x", "z", "vx", "vz", "rho", "press", "mass", "mu",
-                    "tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz")
+                    "tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz",
+                    "vx_half", "vz_half")  # the last two: the leapfrog's u(n+1/2)
 PERSISTENT_OTHER = ("phase", "is_fluid", "pid", "frozen")
 # per-evaluation results and the start-of-step copies of the Symplectic scheme
 WORK = ("ghost_vx_out", "ghost_vz_out", "cv", "p_eff", "gamma_dot", "drho", "ax", "az",
         "gxx", "gxz", "gzx", "gzz", "visc_signal",
-        "x_n", "z_n", "vx_n", "vz_n", "rho_n", "dvx_mid", "dvz_mid")
+        "x_n", "z_n", "vx_n", "vz_n", "rho_n", "dvx_mid", "dvz_mid", "drho_half",
+        "diffusion")
 
 
 class Particles:
@@ -43,13 +45,15 @@ class Particles:
         self.press = b * ((self.rho / rho0) ** model.gamma - 1.0)
         self.mass = rho0 * model.dp * model.dp
         self.mu = model.mu[self.phase].astype(np.float64)
-        for name in ("tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz"):
+        for name in ("tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz",
+                     "vx_half", "vz_half"):
             setattr(self, name, np.zeros(n))
         for name in WORK:
             setattr(self, name, np.zeros(n))
         # what each particle shows its neighbours in one force evaluation, a row each
         # (forces.gather_fields)
         self.shown = np.zeros((n, SHOWN_FIELDS))
+        self.drift = np.zeros((n, DRIFT_FIELDS))  # the same for the leapfrog's density pass
         self._spare = {}  # the buffers `reorder` permutes into
 
     def reorder(self, order):

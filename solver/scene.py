@@ -63,6 +63,9 @@ PHYSICS = {
     # the corrector's density rate: with the step's mean velocity (trapezoid, as the
     # positions) or the half-step one (midpoint, DualSPHysics); solver/integrator.py
     "density_update": Param("choice", "trapezoid", choices=("trapezoid", "midpoint")),
+    # symplectic: two force evaluations a step (DualSPHysics' predictor-corrector);
+    # leapfrog: one (kick-drift-kick), solver/integrator.py
+    "integrator": Param("choice", "leapfrog", choices=("leapfrog", "symplectic")),
     "gamma": Param("float", 7.0, lo=1.0, hi=10.0, lo_closed=True),
     "density_diffusion": Param("choice", "fourtakas", choices=("fourtakas", "molteni", "none")),
     "delta": _nonneg(0.1, hi=1.0),

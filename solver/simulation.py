@@ -9,11 +9,20 @@ from tqdm import tqdm
 
 from .cells import counting_sort, make_grid
 from .errors import StabilityError
-from .forces import continuity_change, gather_fields, interact, sps_stress
+from .forces import (
+    continuity_change,
+    gather_fields,
+    half_step_density_rate,
+    interact,
+    sps_stress,
+)
 from .geometry import SEDIMENT, WATER, build, perturbed
 from .integrator import (
     check_state,
     corrector,
+    drift_midpoints,
+    leapfrog_drift,
+    leapfrog_kick,
     max_speed,
     midstep_velocity_change,
     predictor,
@@ -66,6 +75,7 @@ class Simulation:
         self.steps = 0
         self.force_evaluations = 0
         self.dt_initial = None
+        self.evaluated_state = False  # leapfrog: the last evaluation saw the state as it is
         self.dt_min = math.inf
         self.dt_max = 0.0
         self.criterion_counts = dict.fromkeys(CRITERIA, 0)
@@ -135,8 +145,8 @@ class Simulation:
                       p.mu, p.tau_xx, p.tau_xz, p.tau_zz, p.phase, p.is_fluid, p.frozen,
                       p.shown)
         interact(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.mu, p.shown, m.rho0, nl.table,
-                 nl.count, self.grid, m.forces, p.drho, p.ax, p.az, p.gxx, p.gxz, p.gzx,
-                 p.gzz, p.visc_signal, p.ghost_vx_out, p.ghost_vz_out, p.cv)
+                 nl.count, self.grid, m.forces, p.drho, p.diffusion, p.ax, p.az, p.gxx,
+                 p.gxz, p.gzx, p.gzz, p.visc_signal, p.ghost_vx_out, p.ghost_vz_out, p.cv)
         p.swap_ghost()
         t = self._lap("forces", t)
         if m.sps:
@@ -184,6 +194,7 @@ class Simulation:
             self.p.frozen[:] = self.p.is_fluid & (self.p.phase == SEDIMENT)
         self.evaluate()
         self.force_evaluations -= 1
+        self.evaluated_state = True
 
     def stable_dt(self):
         p, m = self.p, self.model
@@ -193,11 +204,80 @@ class Simulation:
         return m.cfl * limits[k], CRITERIA[k]
 
     def step(self, dt_cap=math.inf):
-        """Advance one Symplectic step; the step may be shortened to dt_cap."""
+        """Advance one step (Symplectic or leapfrog, physics.integrator); the step may be
+        shortened to dt_cap."""
+        if self.model.leapfrog:
+            return self._leapfrog_step(dt_cap)
         p, m = self.p, self.model
         self.sort()
         self.evaluate()
         t = wallclock.perf_counter()
+        dt = self._next_dt(dt_cap)
+        args = (p.x, p.z, p.vx, p.vz, p.rho, p.press, p.is_fluid, p.frozen, p.phase, p.drho,
+                p.ax, p.az, p.x_n, p.z_n, p.vx_n, p.vz_n, p.rho_n, m.rho0, m.b, m.gamma, dt,
+                self.periodic, 0.0, self.period)
+        predictor(*args)
+        t = self._lap("integrator", t)
+        self.evaluate()
+        t = wallclock.perf_counter()
+        if m.trapezoid_density:
+            midstep_velocity_change(p.vx_n, p.vz_n, p.ax, p.az, p.shown, p.is_fluid,
+                                    p.frozen, dt, p.dvx_mid, p.dvz_mid)
+            self._continuity_change(t)
+            t = wallclock.perf_counter()
+        corrector(*args)
+        self._finish_step(dt, t)
+        return dt
+
+    def _leapfrog_step(self, dt_cap):
+        """One kick-drift-kick step (solver/integrator.py). Its evaluation comes at the
+        end, at the new positions, so that the state between steps has its velocity and
+        acceleration at the same instant; the first step evaluates its start too."""
+        p, m = self.p, self.model
+        if not self.evaluated_state:
+            self.sort()
+            self.evaluate()
+        t = wallclock.perf_counter()
+        dt = self._next_dt(dt_cap)
+        leapfrog_kick(p.vx, p.vz, p.ax, p.az, p.is_fluid, p.frozen, 0.5 * dt,
+                      p.vx_half, p.vz_half)
+        t = self._lap("integrator", t)
+        drift_midpoints(p.x, p.z, p.vx_half, p.vz_half, p.rho, p.drho, p.mass, dt, p.drift)
+        half_step_density_rate(p.drift, p.diffusion, self.neighbours.table,
+                               self.neighbours.count, self.grid, m.forces, p.drho_half)
+        t = self._lap("forces", t)
+        leapfrog_drift(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.is_fluid, p.frozen, p.phase,
+                       p.drho_half, p.ax, p.az, p.vx_half, p.vz_half, m.rho0, m.b, m.gamma,
+                       dt, self.periodic, 0.0, self.period)
+        self.t += dt
+        self.steps += 1
+        self._guard()  # before the cell search: it must not see a non-finite position
+        self._lap("integrator", t)
+        self.sort()
+        self.evaluate()
+        t = wallclock.perf_counter()
+        leapfrog_kick(p.vx_half, p.vz_half, p.ax, p.az, p.is_fluid, p.frozen, 0.5 * dt,
+                      p.vx, p.vz)
+        self.evaluated_state = True
+        self._lap("integrator", t)
+        return dt
+
+    def _continuity_change(self, t):
+        """drho += the continuity term of the velocity change in dvx_mid / dvz_mid."""
+        p = self.p
+        continuity_change(p.shown, p.dvx_mid, p.dvz_mid, self.neighbours.table,
+                          self.neighbours.count, self.grid, self.model.forces, p.drho)
+        self._lap("forces", t)
+
+    def _finish_step(self, dt, t):
+        self.t += dt
+        self.steps += 1
+        self._guard()
+        self._lap("integrator", t)
+
+    def _next_dt(self, dt_cap):
+        """The stable step (counted by its limiting criterion), capped at dt_cap."""
+        m = self.model
         dt, criterion = self.stable_dt()
         if self.dt_initial is None:
             self.dt_initial = dt
@@ -209,26 +289,7 @@ class Simulation:
         self.criterion_counts[criterion] += 1
         self.dt_min = min(self.dt_min, dt)
         self.dt_max = max(self.dt_max, dt)
-        dt = min(dt, dt_cap)
-        args = (p.x, p.z, p.vx, p.vz, p.rho, p.press, p.is_fluid, p.frozen, p.phase, p.drho,
-                p.ax, p.az, p.x_n, p.z_n, p.vx_n, p.vz_n, p.rho_n, m.rho0, m.b, m.gamma, dt,
-                self.periodic, 0.0, self.period)
-        predictor(*args)
-        t = self._lap("integrator", t)
-        self.evaluate()
-        t = wallclock.perf_counter()
-        if m.trapezoid_density:
-            midstep_velocity_change(p.vx_n, p.vz_n, p.ax, p.az, p.shown, p.is_fluid,
-                                    p.frozen, dt, p.dvx_mid, p.dvz_mid)
-            continuity_change(p.shown, p.dvx_mid, p.dvz_mid, self.neighbours.table,
-                              self.neighbours.count, self.grid, m.forces, p.drho)
-            t = self._lap("forces", t)
-        corrector(*args)
-        self.t += dt
-        self.steps += 1
-        self._guard()
-        self._lap("integrator", t)
-        return dt
+        return min(dt, dt_cap)
 
     def _guard(self):
         p, m = self.p, self.model

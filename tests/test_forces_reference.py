@@ -113,7 +113,8 @@ def reference(c, prm, period):
     hydro = (rho0_a * ((1 + rho0_a * 9.81 * dz / b_a) ** (1 / prm.gamma) - 1)
              if prm.hydrostatic_correction else 0.0)
     diff = -np.sum(np.where(same, vol_b * (rho_b - rho_a - hydro) * f * r2 / (r2 + prm.eta2), 0), 1)
-    out["drho"] = np.where(fluid, out["drho"] + prm.delta_coef * diff, out["drho"])
+    out["diffusion"] = np.where(fluid, prm.delta_coef * diff, 0.0)
+    out["drho"] = out["drho"] + out["diffusion"]
     out["ax"] = np.where(fluid, fx + prm.body_x, 0.0)
     out["az"] = np.where(fluid, fz + prm.gravity_z, 0.0)
     for name, comp in (("gxx", du * dx), ("gxz", du * dz), ("gzx", dw * dx), ("gzz", dw * dz)):
@@ -145,8 +146,8 @@ def solver_loop(c, prm, period, skin=0.05):
     gather_fields(s["x"], s["z"], s["rho"], s["press"], s["mass"], s["vx"], s["vz"],
                   s["ghost_vx"], s["ghost_vz"], s["mu"], s["tau_xx"], s["tau_xz"], s["tau_zz"],
                   s["phase"], s["is_fluid"], s["frozen"], shown)
-    names = ("drho", "ax", "az", "gxx", "gxz", "gzx", "gzz", "visc_signal", "ghost_vx_out",
-             "ghost_vz_out", "cv")
+    names = ("drho", "diffusion", "ax", "az", "gxx", "gxz", "gzx", "gzz", "visc_signal",
+             "ghost_vx_out", "ghost_vz_out", "cv")
     out = {k: np.full(n, np.nan) for k in names}
     interact(s["x"], s["z"], s["vx"], s["vz"], s["rho"], s["press"], s["mu"], shown, RHO0,
              nl.table, nl.count, grid, prm, *(out[k] for k in names))

@@ -1,6 +1,7 @@
-"""The Symplectic step's density update (solver/integrator.py): the corrector's density
+"""The time integrators (solver/integrator.py): the Symplectic step's corrector density
 rate with the step's mean velocity keeps the energy of an inviscid acoustic oscillation,
-the half-step one (DualSPHysics' form) does not."""
+the half-step one (DualSPHysics' form) does not; the leapfrog, with one force evaluation
+a step, keeps it too, and conserves momentum."""
 
 import numpy as np
 import pytest
@@ -12,7 +13,7 @@ from solver.simulation import Simulation
 C0 = 20.0  # m/s: the droplet's sound speed (breathing period ~ size / c0)
 
 
-def droplet(update, cfl, size=0.06, dp=0.01, compression=0.02):
+def droplet(update, cfl, size=0.06, dp=0.01, compression=0.02, integrator="symplectic"):
     """A square water droplet in free space (no gravity, no viscosity of any kind, no
     density diffusion, no SPS), released compressed by `compression`: nothing damps its
     breathing, and the SPH equations conserve kinetic + elastic energy exactly in time."""
@@ -22,7 +23,7 @@ def droplet(update, cfl, size=0.06, dp=0.01, compression=0.02):
            "resolution": {"dp": dp}, "time": {"t_end": 1.0},
            "physics": {"gravity": 0.0, "sound_speed": C0, "density_diffusion": "none",
                        "viscosity": "artificial", "alpha": 0.0, "sps": False,
-                       "cfl": cfl, "density_update": update}}
+                       "cfl": cfl, "density_update": update, "integrator": integrator}}
     sim = Simulation(Scene(raw, "droplet"))
     p, m = sim.p, sim.model
     p.rho[p.is_fluid] = m.rho0[0] * (1.0 + compression)
@@ -40,10 +41,10 @@ def energy(sim):
     return np.sum(p.mass[w] * (elastic + 0.5 * (p.vx[w] ** 2 + p.vz[w] ** 2)))
 
 
-def breathe(update, cfl, periods=30, size=0.06):
+def breathe(update, cfl, periods=30, size=0.06, integrator="symplectic"):
     """(energy / initial energy, mean density error) after every step for `periods`
     breathing periods (size / c0 each)."""
-    sim = droplet(update, cfl, size=size)
+    sim = droplet(update, cfl, size=size, integrator=integrator)
     e0 = energy(sim)
     rows = []
     while sim.t < periods * size / C0:
@@ -61,13 +62,16 @@ def drift(rows):
     return rows[-k:, 0].mean() / rows[:k, 0].mean() - 1.0
 
 
+@pytest.mark.parametrize("integrator", ["symplectic", "leapfrog"])
 @pytest.mark.parametrize("cfl", [0.2, 0.3, 0.4, 0.5])
-def test_free_droplet_keeps_its_energy(cfl):
-    """Trapezoid (the default), up to the largest accepted CFL: no energy drift beyond
-    1 % over 24 periods (the bound: a tenth of what the midpoint rule gains at CFL 0.2,
-    below), and the droplet still breathes (nothing damps it: the mean density error
-    swings by more than half a percent in the last fifth, from 2 % at release)."""
-    rows = breathe("trapezoid", cfl)
+def test_free_droplet_keeps_its_energy(cfl, integrator):
+    """Symplectic with the trapezoid (the default) and the leapfrog, up to the largest
+    accepted CFL: no energy drift beyond 1 % over 24 periods (the bound: a tenth of what
+    the midpoint rule gains at CFL 0.2, below; the leapfrog with the density rate taken
+    at the start of its drift instead of its middle, a first-order rule, gained 2-5 %),
+    and the droplet still breathes (nothing damps it: the mean density error swings by
+    more than half a percent in the last fifth, from 2 % at release)."""
+    rows = breathe("trapezoid", cfl, integrator=integrator)
     assert abs(drift(rows)) < 0.01
     k = len(rows) // 5
     assert np.abs(rows[-k:, 1]).max() > 0.005
@@ -109,3 +113,28 @@ def test_continuity_change_is_the_continuity_of_the_velocity_change():
     scale = np.abs(after - before).max()
     assert scale > 0.0
     np.testing.assert_allclose(corrected, after, rtol=0, atol=1e-9 * scale)
+
+
+def test_leapfrog_evaluates_once_a_step_and_conserves_momentum():
+    """The leapfrog makes one force evaluation a step (plus one of the start; the
+    Symplectic step makes two), and a droplet drifting at 0.5 m/s while it breathes
+    keeps its momentum (pair forces are antisymmetric, and every particle gets the same
+    kicks: to round-off, 1e-12 of m u) and its centre of mass moves at that speed (to
+    1e-9 m: round-off over the ~300 steps)."""
+    sims = {}
+    for integrator in ("symplectic", "leapfrog"):
+        sim = droplet("trapezoid", 0.4, integrator=integrator)
+        p = sim.p
+        w = p.is_fluid
+        p.vx[w] = 0.5
+        x0 = np.mean(p.x[w])
+        momentum = np.sum(p.mass[w] * p.vx[w])
+        while sim.t < 0.05:
+            sim.step()
+        w = p.is_fluid  # the particles were reordered
+        assert abs(np.sum(p.mass[w] * p.vx[w]) / momentum - 1.0) < 1e-12
+        assert abs(np.sum(p.mass[w] * p.vz[w])) < 1e-12 * momentum
+        assert np.mean(p.x[w]) - x0 == pytest.approx(0.5 * sim.t, abs=1e-9)
+        sims[integrator] = sim
+    assert sims["symplectic"].force_evaluations == 2 * sims["symplectic"].steps
+    assert sims["leapfrog"].force_evaluations == sims["leapfrog"].steps + 1
