@@ -65,7 +65,7 @@ PHYSICS = {
     "density_update": Param("choice", "trapezoid", choices=("trapezoid", "midpoint")),
     # symplectic: two force evaluations a step (DualSPHysics' predictor-corrector);
     # leapfrog: one (kick-drift-kick), solver/integrator.py
-    "integrator": Param("choice", "leapfrog", choices=("leapfrog", "symplectic")),
+    "integrator": Param("choice", "symplectic", choices=("symplectic", "leapfrog")),
     "gamma": Param("float", 7.0, lo=1.0, hi=10.0, lo_closed=True),
     "density_diffusion": Param("choice", "fourtakas", choices=("fourtakas", "molteni", "none")),
     "delta": _nonneg(0.1, hi=1.0),

@@ -187,7 +187,8 @@ class Simulation:
 
     def prime(self):
         """One evaluation at t = 0 so that c_v, p' and the rheology exist before the
-        first output (not counted: a step still makes its own two evaluations)."""
+        first output (not counted: a Symplectic step still makes its own two; the
+        leapfrog's first step starts from it)."""
         self.sort()
         rp = self.model.rheology
         if rp is not None and rp.rigid_unyielded:  # the bed starts at rest: held

@@ -12,6 +12,15 @@ from solver.forces import bits_float, float_bits
 from solver.neighbours import NeighbourList
 
 
+def water_hammer_bound(sim):
+    """The most a water particle can be compressed in a weakly compressible run: the
+    hydrostatic compression of the deepest water, g H0 / c0^2, plus the water hammer of
+    an impact on a wall or the bed at the run's largest speed, p = rho0 c0 v, i.e.
+    rho / rho0 - 1 <= v / c0 (the Tait EOS gives slightly less)."""
+    m = sim.model
+    return abs(m.gravity_z) * m.reference_depth / m.c0**2 + sim.max_mach
+
+
 def by_pid(p, name):
     """A particle array in the original particle order."""
     out = np.empty_like(getattr(p, name))

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from conftest import ROOT, run_scene, series
-from helpers import by_pid
+from helpers import by_pid, water_hammer_bound
 
 from solver.errors import InputError, StabilityError
 from solver.scene import load_scene
@@ -17,15 +17,6 @@ from solver.simulation import Simulation
 
 GRID = pd.read_csv(ROOT / "params" / "study_grid.tsv", sep="\t")
 CASES = [(r.apron_length_mm / 1000, r.barrier_height_mm / 1000) for r in GRID.itertuples()]
-
-
-def water_hammer_bound(sim):
-    """The most a water particle can be compressed in a weakly compressible run: the
-    hydrostatic compression of the deepest water, g H0 / c0^2, plus the water hammer of
-    an impact on a wall or the bed at the run's largest speed, p = rho0 c0 v, i.e.
-    rho / rho0 - 1 <= v / c0 (the Tait EOS gives slightly less)."""
-    m = sim.model
-    return abs(m.gravity_z) * m.reference_depth / m.c0**2 + sim.max_mach
 
 
 def assert_sound(sim, rec, water_density_error=0.03, bulk_only=False):

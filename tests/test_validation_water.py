@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 from conftest import run_scene, series
+from helpers import water_hammer_bound
 
 
 def test_still_water_is_hydrostatic_and_at_rest():
@@ -28,13 +29,20 @@ def test_still_water_is_hydrostatic_and_at_rest():
     assert mass[0] == pytest.approx(rho * 1.0 * depth, rel=1e-12)  # m = rho0 dp^2 per particle
 
 
-def test_dam_break_front_follows_koshizuka_oka(ko_data):
-    """Case 2: front within 20 % of the experiment for T <= 3.1, never ahead of Ritter.
+@pytest.mark.parametrize("integrator", ["leapfrog", "symplectic"])
+def test_dam_break_front_follows_koshizuka_oka(ko_data, integrator):
+    """Case 2: front within 20 % of the experiment for T <= 3.1, never ahead of Ritter,
+    with either integrator (the scene's is the leapfrog).
 
     L/30 particles across the column. No time shift, no extra viscosity: the
     simulated gate opens instantly, so the front leads the experiment (about 19 % at
-    T = 2.7 here, as stock PySPH does)."""
-    sim, rec, _ = run_scene("dam_break_ko", ["resolution.dp=column.width / 30"])
+    T = 2.7 here, as stock PySPH does). The water stays weakly compressible: its bulk
+    (99.9 % of the particles) within 3 % of rho0, the stability tests' bound, and every
+    particle within the water hammer of the impact on the far wall (test_stability).
+    The latter is what a single particle reaches there: over six realizations its
+    largest error was 1.6-3.6 % (Symplectic) and 1.6-5.1 % (leapfrog)."""
+    sim, rec, _ = run_scene("dam_break_ko", ["resolution.dp=column.width / 30",
+                                             f"physics.integrator={integrator}"])
     width = sim.scene.get("column.width")
     height = sim.scene.get("column.height")
     g = 9.81
@@ -50,7 +58,9 @@ def test_dam_break_front_follows_koshizuka_oka(ko_data):
     assert series(rec, "n_outside").max() == 0
     mass = series(rec, "water_mass")
     assert np.all(mass == mass[0])
-    assert series(rec, "max_density_error").max() < 0.05
+    assert series(rec, "density_error_water_p999").max() < 0.03
+    assert series(rec, "max_density_error").max() <= water_hammer_bound(sim)
+    assert sim.force_evaluations == (sim.steps if integrator == "leapfrog" else 2 * sim.steps)
 
 
 def test_poiseuille_profile_matches_analytic():

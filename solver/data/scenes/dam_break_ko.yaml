@@ -12,7 +12,7 @@ fluid:
 resolution: {dp: column.width / 40}
 # CFL 0.4 (the default is 0.2): the front follows Koshizuka & Oka as closely as at 0.2
 # (tests/test_validation_water.py; docs/performance.md)
-physics: {cfl: 0.4}
+physics: {cfl: 0.4, integrator: leapfrog}
 time:
   t_end: 3.2 / sqrt(2 * 9.81 / column.width)   # T = 3.2, just past the last data point
   output_interval: 0.1 / sqrt(2 * 9.81 / column.width)

@@ -32,7 +32,7 @@ resolution: {dp: 0.01}
 # CFL 0.4 (the default is 0.2): the knob study (snakemake --cores 2 knobs) resolves no
 # change of this scene's scour from CFL 0.1 up, and the trapezoidal density update
 # keeps its water sound (docs/performance.md)
-physics: {cfl: 0.4}
+physics: {cfl: 0.4, integrator: leapfrog}
 time: {t_end: 2.0, output_interval: 0.05}
 probe: {x: 0.5 * dam.x, z: floor.level}
 constraints:
