@@ -58,17 +58,20 @@ def bench(scene_name, dp=None, steps=200, threads=None, repeats=3, overrides=())
     typical = time.perf_counter() - t0
     walls = []
     searches = sim.neighbours.builds
+    evaluations = sim.force_evaluations
     for _ in range(repeats):
         t0 = time.perf_counter()
         for _ in range(steps):
             sim.step()
         walls.append(time.perf_counter() - t0)
     wall = statistics.median(walls)
-    evals_per_step = 2
+    # counted, not assumed: two a Symplectic step, one a leapfrog step (physics.integrator)
+    evals_per_step = (sim.force_evaluations - evaluations) / (steps * repeats)
     n = sim.p.n
     return {
         "scene": scene.name, "dp": sim.model.dp, "particles": n, "steps": steps,
-        "force_evaluations": steps * evals_per_step, "threads": k, "wall_s": wall,
+        "integrator": scene.get("physics.integrator"),
+        "force_evaluations": round(steps * evals_per_step), "threads": k, "wall_s": wall,
         "repeats": repeats, "wall_s_all": walls,
         "particle_steps_per_s": n * steps / wall,
         "particle_evals_per_s": n * steps * evals_per_step / wall,

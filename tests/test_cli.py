@@ -109,6 +109,7 @@ def test_bench_prints_interface_json():
     for key in ("scene", "dp", "particles", "steps", "force_evaluations", "threads", "wall_s",
                 "particle_steps_per_s", "particle_evals_per_s", "jit_s", "peak_rss_mb"):
         assert key in result
+    assert result["integrator"] == "symplectic"  # still_water keeps the global default
     assert result["force_evaluations"] == 2 * result["steps"]
     assert result["particle_evals_per_s"] == pytest.approx(
         result["particles"] * result["force_evaluations"] / result["wall_s"])
