@@ -1,4 +1,6 @@
-"""Symplectic time integration (DualSPHysics' predictor-corrector), variable time step.
+"""Time integration with a variable time step: DualSPHysics' Symplectic predictor-corrector
+(two force evaluations a step, below) or the leapfrog (one, at the end of this module),
+physics.integrator.
 
 Predictor (half step):  u' = u + dt/2 a(n),  r' = r + dt/2 u,  rho' = rho + dt/2 drho(n)
 Corrector:  u(n+1) = u + dt a',  r(n+1) = r + dt (u + u(n+1))/2,

@@ -94,7 +94,8 @@ class Simulation:
         return now
 
     def sort(self):
-        """List every particle's neighbours for both evaluations of the step: selected from
+        """List every particle's neighbours for the passes that follow (both Symplectic
+        evaluations, or the leapfrog's evaluation and its next density pass): selected from
         the kept list while it holds every pair of the step, else through a rebuilt cell
         list, with the particles reordered by cell (solver/neighbours.py)."""
         t0 = wallclock.perf_counter()

@@ -63,10 +63,14 @@ def test_dam_break_front_follows_koshizuka_oka(ko_data, integrator):
     assert sim.force_evaluations == (sim.steps if integrator == "leapfrog" else 2 * sim.steps)
 
 
-def test_poiseuille_profile_matches_analytic():
+@pytest.mark.parametrize("overrides", [[], ["physics.integrator=leapfrog", "physics.cfl=0.5"]])
+def test_poiseuille_profile_matches_analytic(overrides):
     """Case 3: body-force-driven flow between plates; steady profile within 2 % of
-    u(z) = F z (D - z) / (2 nu) (relative to the centre speed)."""
-    sim, _, _ = run_scene("poiseuille")
+    u(z) = F z (D - z) / (2 nu) (relative to the centre speed). Every step is set by
+    the viscous limit; the leapfrog's viscous term sees a predicted velocity, which for
+    explicit diffusion halves the stable range, so it runs at the largest accepted CFL."""
+    sim, _, _ = run_scene("poiseuille", overrides)
+    assert sim.criterion_counts["viscous"] == sim.steps
     p = sim.p
     fluid = p.is_fluid
     dp = sim.model.dp
