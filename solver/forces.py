@@ -330,7 +330,7 @@ def continuity_change(shown, wx, wz, table, count, grid, prm, drho):
 
 
 # columns of the record a particle shows its neighbours in the leapfrog's density pass
-# (integrator.leapfrog_kick): position at the middle of the drift, u(n+1/2), and V there
+# (integrator.drift_midpoints): position at the middle of the drift, u(n+1/2), V and rho there
 (DRIFT_X, DRIFT_Z, DRIFT_VX, DRIFT_VZ, DRIFT_VOL, DRIFT_RHO) = range(6)
 DRIFT_FIELDS = 6
 
