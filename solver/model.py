@@ -60,6 +60,16 @@ def critical_stress(sed, rho_w, mu_w, g_abs) -> float:
     return theta * (sed["density"] - rho_w) * g_abs * sed["grain_diameter"]
 
 
+def bedload(sed, rho_w, g_abs, saturated) -> dict:
+    """The bed-load limit's constants (solver/yielding.py); none for a dry bed."""
+    d, n = sed["grain_diameter"], sed["porosity"]
+    unit = (sed["density"] - rho_w) * g_abs * d
+    on = saturated and sed["bedload"] == "meyer_peter_muller"
+    return {"bedload_coefficient": sed["bedload_coefficient"] if on else 0.0,
+            "bedload_exponent": sed["bedload_exponent"], "shields_unit": unit,
+            "bedload_scale": d * math.sqrt(unit / rho_w) / (1.0 - n)}
+
+
 def shear_cover(sed) -> dict:
     """Start and end of the water cover over which the wall-law stress is ramped in."""
     lo, hi = sed["shear_cover"]
@@ -115,6 +125,7 @@ def build_model(values) -> Model:
             rho_buoyant=rho_buoyant,
             critical_stress=critical_stress(sed, rho_w, mu_w, abs(g)) if saturated else 0.0,
             rest_speed=sed["rest_speed"], hold_ratio=sed["hold_ratio"],
+            **bedload(sed, rho_w, abs(g), saturated),
             stopping_deceleration=(tan_phi * abs(g) * rho_buoyant / rho_s
                                    if sed["stopping"] == "coulomb" else 0.0),
             surface_smoothing=sed["surface_smoothing"], shear_height=sed["shear_height"],

@@ -55,6 +55,11 @@ VARIABLES = {
     "hold_removed_momentum_abs": ("kg m s-1 m-1", "sum of m |u| removed by holds so far "
                                   "(cumulative, per unit width)"),
     "hold_removed_energy": ("J m-1", "kinetic energy removed by holds so far (cumulative)"),
+    "bedload_removed_momentum_abs": (
+        "kg m s-1 m-1", "sum of m |u| the bed-load limit took off partly sheared surface "
+        "particles so far (cumulative, per unit width)"),
+    "bedload_removed_energy": (
+        "J m-1", "kinetic energy the bed-load limit took off so far (cumulative)"),
     "deep_bed_displacement": ("m", "median displacement of the lower half of the initial "
                               "bed: creep of unyielded sediment"),
     "step_count": ("1", "time steps taken so far"),

@@ -21,7 +21,7 @@ PERSISTENT_OTHER = ("phase", "is_fluid", "pid", "frozen")
 WORK = ("ghost_vx_out", "ghost_vz_out", "cv", "p_eff", "gamma_dot", "drho", "ax", "az",
         "gxx", "gxz", "gzx", "gzz", "visc_signal",
         "x_n", "z_n", "vx_n", "vz_n", "rho_n", "dvx_mid", "dvz_mid", "drho_half",
-        "diffusion")
+        "diffusion", "speed_cap")
 
 
 class Particles:

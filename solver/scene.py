@@ -153,6 +153,13 @@ SCHEMA = {
         # a released bed particle that only its speed keeps from being held is slowed by
         # the Coulomb friction of its buoyant weight (coulomb) or left to the viscosity
         "stopping": Param("choice", "coulomb", choices=("coulomb", "none")),
+        # a bed-load limit (docs/sediment_model.md): released bed grains the flow drives
+        # move no faster than the sheared layer (at least one particle thick) carrying
+        # the flux q_s = A (theta - theta_c)^B sqrt((s - 1) g d^3) of Meyer-Peter &
+        # Mueller (1948)
+        "bedload": Param("choice", "none", choices=("meyer_peter_muller", "none")),
+        "bedload_coefficient": _pos(8.0, hi=100.0),
+        "bedload_exponent": _pos(1.5, hi=5.0),
     },
     "bed": {
         "grid": Param("interval", None, optional=True),

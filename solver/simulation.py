@@ -39,7 +39,7 @@ from .skeleton import (
     smoothed_surface,
     volume_tops,
 )
-from .yielding import TALLY_SIZE, update_holds
+from .yielding import TALLY_SIZE, apply_speed_cap, update_holds
 
 CRITERIA = ("force", "acoustic", "viscous")
 # the parts of a step timed separately: the neighbour list, the pair sums, the SPS
@@ -163,11 +163,18 @@ class Simulation:
                 update_holds(p.x, p.z, p.vx, p.vz, p.ax, p.az, p.mass, p.phase, p.is_fluid,
                              p.cv, SEDIMENT, self.column_x0, m.dp, col["surface"],
                              col["slope"], col["repose"], col["tau_b"], rp, p.frozen,
-                             self.hold_tally)
+                             p.speed_cap, self.hold_tally)
             sediment_viscosity(p.gxx, p.gxz, p.gzx, p.gzz, p.cv, p.p_eff, p.phase,
                                p.is_fluid, SEDIMENT, rp, p.mu, p.gamma_dot)
             self._lap("rheology", t)
         self.force_evaluations += 1
+
+    def _cap_bedload(self):
+        """The bed-load speed limit of the last evaluation on the step's new velocity."""
+        rp = self.model.rheology
+        if rp is not None and rp.rigid_unyielded and rp.bedload_coefficient > 0.0:
+            apply_speed_cap(self.p.vx, self.p.vz, self.p.mass, self.p.speed_cap,
+                            self.hold_tally)
 
     def _skeleton(self):
         """Column surfaces, p', the repose surface and the bed shear stress."""
@@ -228,6 +235,7 @@ class Simulation:
             self._continuity_change(t)
             t = wallclock.perf_counter()
         corrector(*args)
+        self._cap_bedload()
         self._finish_step(dt, t)
         return dt
 
@@ -260,6 +268,7 @@ class Simulation:
         t = wallclock.perf_counter()
         leapfrog_kick(p.vx_half, p.vz_half, p.ax, p.az, p.is_fluid, p.frozen, 0.5 * dt,
                       p.vx, p.vz)
+        self._cap_bedload()
         self.evaluated_state = True
         self._lap("integrator", t)
         return dt

@@ -15,6 +15,12 @@ has fallen below sediment.hold_ratio of its strength: release and hold threshold
 differ, so a particle at the threshold does not flicker. Holding a particle removes its
 momentum m u (at most m rest_speed); the removed momentum and energy are tallied.
 
+With sediment.bedload = meyer_peter_muller, a released bed particle the flow drives
+(neither stopping nor on a face in excess) is slowed after each step to the mean speed at
+which the layer the flow shears (at least one particle thick) carries the bed-load flux
+of Meyer-Peter & Mueller (1948) for its column's stress: a whole released particle would
+otherwise carry a flux that grows with dp.
+
 A released bed particle that meets the hold's conditions but its speed is stopping: no
 flow drives it and it slides on grains or a floor the friction angle holds. It is
 decelerated by the Coulomb friction of its buoyant weight, tan(phi) cos(theta) g rho'/rho
@@ -32,7 +38,9 @@ from .skeleton import column_of
 
 # entries of the tally array update_holds accumulates into
 RELEASES, HOLDS, REMOVED_PX, REMOVED_PZ, REMOVED_ABS, REMOVED_KE = range(6)
-TALLY_SIZE = 6
+# what the bed-load limit takes off partly sheared surface particles (abs momentum, energy)
+BEDLOAD_ABS, BEDLOAD_KE = 6, 7
+TALLY_SIZE = 8
 
 
 @njit(cache=True)
@@ -47,13 +55,31 @@ def drive_ratio(tau_b, depth_top, yp):
 
 
 @njit(cache=True)
+def bedload_speed(tau_b, dp, yp):
+    """Mean speed at which the bed layer the flow shears carries the bed-load flux of
+    Meyer-Peter & Mueller (1948) for the bed shear stress tau_b: q_s / ((1 - n) delta),
+    delta the sheared depth of the release rule but at least one particle (dp); 0 below
+    the Shields threshold."""
+    excess = (tau_b - yp.critical_stress) / yp.shields_unit
+    if excess <= 0.0:
+        return 0.0
+    sheared = (tau_b - yp.critical_stress - yp.cohesion) / (
+        yp.tan_phi * yp.rho_buoyant * yp.g_abs)
+    return yp.bedload_coefficient * excess ** yp.bedload_exponent * yp.bedload_scale / max(
+        dp, sheared)
+
+
+@njit(cache=True)
 def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_lo, dp,
-                 surface, slope, repose, tau_b, yp, frozen, tally):
+                 surface, slope, repose, tau_b, yp, frozen, speed_cap, tally):
     """One pass of the hold/release state machine of the module docstring; adds the
-    Coulomb deceleration of stopping particles to (ax, az)."""
+    Coulomb deceleration of stopping particles to (ax, az) and sets the bed-load speed
+    limit of partly sheared ones (inf: none), which apply_speed_cap applies once the
+    step's velocity is known."""
     ncol = surface.shape[0]
     rest2 = yp.rest_speed * yp.rest_speed
     for a in range(x.shape[0]):
+        speed_cap[a] = math.inf
         if not (is_fluid[a] and phase[a] == sed_phase):
             continue
         c = column_of(x[a], x_lo, dp, ncol)
@@ -63,7 +89,8 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_l
                 frozen[a] = False
                 tally[RELEASES] += 1.0
             continue
-        ratio = drive_ratio(tau_b[c], max(z_s - z[a] - 0.5 * dp, 0.0), yp)
+        depth_top = max(z_s - z[a] - 0.5 * dp, 0.0)
+        ratio = drive_ratio(tau_b[c], depth_top, yp)
         # on a face steeper than phi: wholly above the repose surface, where the bed
         # smoothed over a fixed width is steeper than phi too (a grain one particle
         # high on a flat floor is above the lattice's repose surface, but the floor
@@ -82,6 +109,10 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_l
                     speed2 * (1.0 + slope[c] * slope[c]))
                 ax[a] -= brake * vx[a]
                 az[a] -= brake * vz[a]
+            elif yp.bedload_coefficient > 0.0 and not (stopping or excess):
+                # the sheared layer carries the bed-load flux of its stress, whatever
+                # the number of particles it spans (one, partly sheared, below dp)
+                speed_cap[a] = bedload_speed(tau_b[c], dp, yp)
             elif stopping:
                 frozen[a] = True
                 tally[HOLDS] += 1.0
@@ -91,3 +122,20 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_l
                 tally[REMOVED_KE] += 0.5 * mass[a] * speed2
                 vx[a] = 0.0
                 vz[a] = 0.0
+
+
+@njit(cache=True)
+def apply_speed_cap(vx, vz, mass, speed_cap, tally):
+    """Scale each velocity down to its particle's bed-load speed limit; the momentum and
+    energy that takes off are tallied (the bed's friction on the grain layer)."""
+    for a in range(vx.shape[0]):
+        cap = speed_cap[a]
+        if not math.isfinite(cap):
+            continue
+        speed2 = vx[a] * vx[a] + vz[a] * vz[a]
+        if speed2 > cap * cap:
+            speed = math.sqrt(speed2)
+            tally[BEDLOAD_ABS] += mass[a] * (speed - cap)
+            tally[BEDLOAD_KE] += 0.5 * mass[a] * (speed2 - cap * cap)
+            vx[a] *= cap / speed
+            vz[a] *= cap / speed

@@ -25,7 +25,17 @@ from solver.skeleton import (
     smoothed_surface,
     volume_tops,
 )
-from solver.yielding import HOLDS, RELEASES, REMOVED_ABS, TALLY_SIZE, update_holds
+from solver.yielding import (
+    BEDLOAD_ABS,
+    BEDLOAD_KE,
+    HOLDS,
+    RELEASES,
+    REMOVED_ABS,
+    TALLY_SIZE,
+    apply_speed_cap,
+    bedload_speed,
+    update_holds,
+)
 
 MU_B = 0.07
 MU0 = 1000 * MU_B
@@ -131,7 +141,10 @@ def _params(**changes):
                 bed_fraction=0.5, rho_water=1000.0, rho_sediment=1324.0, g_abs=9.81,
                 saturated=True, rigid_unyielded=True, tan_phi=math.tan(math.radians(31.0)),
                 cohesion=0.0, rho_buoyant=324.0, critical_stress=tau_c, rest_speed=0.01,
-                hold_ratio=0.5, surface_smoothing=0.02, shear_height=0.02,
+                hold_ratio=0.5, bedload_coefficient=0.0,
+                bedload_exponent=1.5, shields_unit=540.0 * 9.81 * 0.0035,
+                bedload_scale=0.0035 * math.sqrt(0.54 * 9.81 * 0.0035) / 0.6,
+                surface_smoothing=0.02, shear_height=0.02,
                 shear_cover_start=0.25, shear_cover_full=0.75, roughness=2.5 * 0.0035,
                 von_karman=0.41,
                 stopping_deceleration=math.tan(math.radians(31.0)) * 9.81 * 324.0 / 1324.0)
@@ -328,7 +341,7 @@ def test_spray_over_a_dry_bed_shears_nothing_and_a_filling_flow_ramps_in(dp):
 
 
 def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01,
-               slope=None, rp=None):
+               slope=None, rp=None, with_cap=False):
     """update_holds on one bed particle whose top lies depth_top below the surface;
     excess puts it wholly above the repose surface, on a face sloping at `slope`
     (default: 1.0, steeper than phi, with excess; 0 without)."""
@@ -342,9 +355,12 @@ def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01
     vx = np.array([speed])
     tally = np.zeros(TALLY_SIZE)
     ax = np.zeros(1)
+    cap = np.zeros(1)
     update_holds(np.array([0.005]), z, vx, np.zeros(1), ax, np.zeros(1), np.array([0.13]),
                  np.ones(1, np.int32), np.ones(1, np.bool_), np.ones(1), 1, 0.0, dp, surface,
-                 np.array([slope]), repose, np.array([tau_b]), rp, frozen, tally)
+                 np.array([slope]), repose, np.array([tau_b]), rp, frozen, cap, tally)
+    if with_cap:
+        return frozen[0], vx[0], tally, rp, ax[0], cap[0]
     return frozen[0], vx[0], tally, rp, ax[0]
 
 
@@ -415,3 +431,68 @@ def test_hold_has_hysteresis(tau_factor, speed, held_after):
         assert tally[REMOVED_ABS] == pytest.approx(0.13 * speed)
     else:
         assert vx == speed and tally[HOLDS] == 0
+
+
+MPM = dict(bedload_coefficient=8.0, bedload_exponent=1.5)
+
+
+def _mpm_bulk_flux(tau_b, rp):
+    """Meyer-Peter & Mueller (1948) written out: q_s = 8 (theta - theta_c)^1.5
+    sqrt((s - 1) g d^3), as a bulk (grains and pores) volume flux q_s / (1 - n)."""
+    d, s, n = 0.0035, 1.54, 0.4
+    theta = tau_b / ((s - 1.0) * 1000.0 * 9.81 * d)
+    theta_c = rp.critical_stress / ((s - 1.0) * 1000.0 * 9.81 * d)
+    return 8.0 * max(theta - theta_c, 0.0) ** 1.5 * math.sqrt((s - 1.0) * 9.81 * d ** 3) / (1 - n)
+
+
+@pytest.mark.parametrize("dp", [0.02, 0.01, 0.005])
+def test_the_sheared_layer_at_the_bed_load_speed_carries_the_mpm_flux_at_every_dp(dp):
+    """The layer the flow shears (delta of the release rule, at least one particle) at
+    the bed-load speed carries the MPM bulk flux of its stress, whatever dp (exact: the
+    same formula), and nothing at or below the Shields stress."""
+    rp = _params(**MPM)
+    for tau_b in (2.0, 5.0, 10.0, 40.0):  # delta = 0.6 to 20 mm: below and above dp
+        delta = (tau_b - rp.critical_stress) / (rp.tan_phi * 324.0 * 9.81)
+        assert max(dp, delta) * bedload_speed(tau_b, dp, rp) == pytest.approx(
+            _mpm_bulk_flux(tau_b, rp), rel=1e-9)
+    assert bedload_speed(rp.critical_stress, dp, rp) == 0.0
+    assert bedload_speed(0.5 * rp.critical_stress, dp, rp) == 0.0
+
+
+@pytest.mark.parametrize("case, limited", [
+    ("partly sheared", True),  # tau_c < tau_b < the strength at the particle's bottom
+    ("sheared through", True),  # a resolved sheet: each grain at its mean speed at most
+    ("stopping", False),  # no drive: the Coulomb brake, not the bed-load limit
+    ("face", False),  # a face steeper than phi fails under gravity
+    ("off", False),  # sediment.bedload = none
+])
+def test_the_bed_load_limit_applies_to_driven_bed_grains_only(case, limited):
+    rp = _params(**MPM)
+    dp = 0.01
+    bottom = rp.critical_stress + rp.tan_phi * 324.0 * 9.81 * dp  # strength at its bottom
+    tau_b = {"partly sheared": 0.5 * bottom, "sheared through": 3.0 * bottom,
+             "stopping": 0.0, "face": 0.5 * bottom, "off": 0.5 * bottom}[case]
+    out = _one_grain(tau_b, speed=3.0, held=False, dp=dp, excess=case == "face",
+                     rp=_params() if case == "off" else rp, with_cap=True)
+    assert not out[0]
+    if limited:
+        assert out[5] == pytest.approx(bedload_speed(tau_b, dp, rp), rel=1e-12)
+        assert 0.0 < out[5] < 3.0
+    else:
+        assert out[5] == math.inf
+
+
+def test_speed_cap_keeps_the_direction_and_tallies_what_it_takes():
+    """The velocity is scaled to the limit along itself; the momentum and energy taken
+    are m (|u| - cap) and m (|u|^2 - cap^2) / 2 (exact), and a slower particle or one
+    without a limit is untouched."""
+    vx, vz = np.array([0.3, 0.01, 0.5]), np.array([0.4, 0.0, 0.5])
+    mass = np.array([2.0, 2.0, 2.0])
+    cap = np.array([0.1, 0.1, math.inf])
+    tally = np.zeros(TALLY_SIZE)
+    apply_speed_cap(vx, vz, mass, cap, tally)
+    assert math.hypot(vx[0], vz[0]) == pytest.approx(0.1, rel=1e-12)
+    assert vz[0] / vx[0] == pytest.approx(0.4 / 0.3, rel=1e-12)
+    assert (vx[1], vz[1], vx[2], vz[2]) == (0.01, 0.0, 0.5, 0.5)
+    assert tally[BEDLOAD_ABS] == pytest.approx(2.0 * (0.5 - 0.1), rel=1e-12)
+    assert tally[BEDLOAD_KE] == pytest.approx(0.5 * 2.0 * (0.25 - 0.01), rel=1e-12)

@@ -398,19 +398,72 @@ def test_no_barrier_means_no_barrier_particles():
     assert math.isclose(z1 - z0, 0.05)
 
 
-def _channel(acceleration, dp=0.01, t_end=0.5):
+def _channel(acceleration, dp=0.01, t_end=0.5, bedload="none", on_output=None):
     """A periodic channel: a 0.05 m PVC bed under 0.10 m of water pushed along x by a
     body force (the flow speeds up as ~ acceleration x t)."""
     raw = {"tank": {"length": 0.2, "height": 0.2, "periodic_x": True},
-           "sediment": {"material": "pvc", "unyielded": "rigid"},
+           "sediment": {"material": "pvc", "unyielded": "rigid", "bedload": bedload},
            "fluid": {"bed": {"phase": "sediment", "x": [0.0, 0.2], "z": [0.0, 0.05]},
                      "water": {"phase": "water", "x": [0.0, 0.2], "z": [0.05, 0.15]}},
            "physics": {"body_force_x": acceleration},
            "resolution": {"dp": dp}, "time": {"t_end": t_end, "output_interval": 0.05}}
     sim = Simulation(Scene(raw, "channel"))
     rec = Recorder(sim)
-    sim.run(t_end, 0.05, on_output=rec.sample, progress=False)
+
+    def sample(s):
+        rec.sample(s)
+        if on_output is not None:
+            on_output(s)
+    sim.run(t_end, 0.05, on_output=sample, progress=False)
     return sim, rec
+
+
+def _bed_flux_against_mpm(bedload, dp):
+    """(bulk sediment flux per unit width, MPM's bulk flux for the bed stress) at
+    t = 0.6 to 0.8 s (every 0.05 s) of the channel pushed at 1 m/s2: tau_b rises from 2.9 to 5 Pa,
+    below the strength at a dp = 0.01 particle's bottom (tau_c + tan(phi) rho' g dp =
+    19.9 Pa), so the flow shears a grain layer thinner than one particle."""
+    out = []
+
+    def sample(s):
+        if s.t < 0.575:
+            return
+        p, rp = s.p, s.model.rheology
+        sed = sediment(p)
+        flux = np.sum(p.mass[sed] / p.rho[sed] * p.vx[sed]) / 0.2
+        covered = np.isfinite(s.columns["surface"])
+        theta = (s.columns["tau_b"][covered] - rp.critical_stress) / rp.shields_unit
+        # Meyer-Peter & Mueller (1948) written out, per column: q_s = 8 (theta -
+        # theta_c)^1.5 sqrt((s - 1) g d^3), bulk = q_s / (1 - n)
+        d, rel, n = 0.0035, 0.54, 0.40
+        mpm = 8.0 * np.clip(theta, 0.0, None) ** 1.5 * math.sqrt(rel * 9.81 * d ** 3) / (1 - n)
+        out.append((flux, mpm.mean()))
+    _channel(1.0, dp=dp, t_end=0.8, bedload=bedload, on_output=sample)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("dp", [0.01, 0.005])
+def test_bed_load_flux_is_meyer_peter_mueller_at_every_dp(dp):
+    """With sediment.bedload = meyer_peter_muller the sediment flux of a channel flow in
+    the bed-load regime is the MPM flux of its bed stress at both dp (measured 0.997-0.998
+    of it). Band [0.85, 1.05]: the limit caps the speed, so only the stress changing
+    between the evaluation that set the cap and the sample (under 1 % a step here) could
+    lift the flux above MPM; below, the flow must drive the grains nearly to the limit,
+    else the flux would again depend on how fast a dp-thick particle is dragged."""
+    fluxes = _bed_flux_against_mpm("meyer_peter_muller", dp)
+    assert len(fluxes) == 5 and np.all(fluxes[:, 1] > 0.0)
+    ratio = fluxes[:, 0] / fluxes[:, 1]
+    assert np.all((ratio > 0.85) & (ratio < 1.05)), ratio
+
+
+def test_without_the_bed_load_limit_a_whole_particle_moves_at_the_flow_s_speed():
+    """The companion of the test above: without the limit the released top particle, dp
+    thick, moves with the flow and the flux is several times MPM's (measured 8.5 x at
+    0.6 s falling to 4.2 x at 0.8 s at dp = 0.01, about half of that at 0.005: the flux
+    scales with dp). More than 2 x is asked: were the limit not what sets the flux above,
+    this would fail."""
+    fluxes = _bed_flux_against_mpm("none", 0.01)
+    assert np.all(fluxes[:, 0] > 2.0 * fluxes[:, 1]), fluxes
 
 
 def test_erosion_onset_follows_the_shields_threshold():
