@@ -56,8 +56,8 @@ VARIABLES = {
                                   "(cumulative, per unit width)"),
     "hold_removed_energy": ("J m-1", "kinetic energy removed by holds so far (cumulative)"),
     "bedload_removed_momentum_abs": (
-        "kg m s-1 m-1", "sum of m |u| the bed-load limit took off partly sheared surface "
-        "particles so far (cumulative, per unit width)"),
+        "kg m s-1 m-1", "sum of m |u| the bed-load limit took off driven bed grains so far "
+        "(cumulative, per unit width)"),
     "bedload_removed_energy": (
         "J m-1", "kinetic energy the bed-load limit took off so far (cumulative)"),
     "deep_bed_displacement": ("m", "median displacement of the lower half of the initial "

@@ -35,7 +35,7 @@ class RheologyParams(NamedTuple):
     critical_stress: float  # Shields critical bed shear stress of a surface grain, Pa
     rest_speed: float  # m/s, below which a released particle may be held again
     hold_ratio: float  # drive / strength below which a released particle may be held
-    # bed load of partly sheared surface particles (solver/yielding.py): A and B of
+    # the bed-load limit of driven bed grains (solver/yielding.py): A and B of
     # q_s = A (theta - theta_c)^B sqrt((s - 1) g d^3) (A = 0: no bed-load limit), the
     # Shields stress unit (rho_s - rho_w) g d (Pa) and sqrt((s - 1) g d^3) / (1 - n)
     # (m2/s: the bulk volume flux of the bed per unit of the grain flux's Shields factor)

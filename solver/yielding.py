@@ -38,7 +38,7 @@ from .skeleton import column_of
 
 # entries of the tally array update_holds accumulates into
 RELEASES, HOLDS, REMOVED_PX, REMOVED_PZ, REMOVED_ABS, REMOVED_KE = range(6)
-# what the bed-load limit takes off partly sheared surface particles (abs momentum, energy)
+# what the bed-load limit takes off driven bed grains (momentum magnitude, energy)
 BEDLOAD_ABS, BEDLOAD_KE = 6, 7
 TALLY_SIZE = 8
 
@@ -74,8 +74,8 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_l
                  surface, slope, repose, tau_b, yp, frozen, speed_cap, tally):
     """One pass of the hold/release state machine of the module docstring; adds the
     Coulomb deceleration of stopping particles to (ax, az) and sets the bed-load speed
-    limit of partly sheared ones (inf: none), which apply_speed_cap applies once the
-    step's velocity is known."""
+    limit of driven ones (inf: none), which apply_speed_cap applies once the step's
+    velocity is known."""
     ncol = surface.shape[0]
     rest2 = yp.rest_speed * yp.rest_speed
     for a in range(x.shape[0]):
