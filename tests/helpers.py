@@ -12,6 +12,16 @@ from solver.forces import bits_float, float_bits
 from solver.neighbours import NeighbourList
 
 
+def mpm_bulk_flux_pvc(tau_b, tau_c):
+    """Meyer-Peter & Mueller (1948) written out for the PVC (d = 3.5 mm, s = 1.54,
+    n = 0.40): q_s = 8 (theta - theta_c)^1.5 sqrt((s - 1) g d^3), returned as the bulk
+    (grains and pores) volume flux q_s / (1 - n), m2/s; tau_b may be an array."""
+    d, s, n = 0.0035, 1.54, 0.40
+    unit = (s - 1.0) * 1000.0 * 9.81 * d
+    excess = np.clip((np.asarray(tau_b) - tau_c) / unit, 0.0, None)
+    return 8.0 * excess ** 1.5 * np.sqrt((s - 1.0) * 9.81 * d ** 3) / (1.0 - n)
+
+
 def water_hammer_bound(sim):
     """The most a water particle can be compressed in a weakly compressible run: the
     hydrostatic compression of the deepest water, g H0 / c0^2, plus the water hammer of

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from helpers import mpm_bulk_flux_pvc
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -436,15 +437,6 @@ def test_hold_has_hysteresis(tau_factor, speed, held_after):
 MPM = dict(bedload_coefficient=8.0, bedload_exponent=1.5)
 
 
-def _mpm_bulk_flux(tau_b, rp):
-    """Meyer-Peter & Mueller (1948) written out: q_s = 8 (theta - theta_c)^1.5
-    sqrt((s - 1) g d^3), as a bulk (grains and pores) volume flux q_s / (1 - n)."""
-    d, s, n = 0.0035, 1.54, 0.4
-    theta = tau_b / ((s - 1.0) * 1000.0 * 9.81 * d)
-    theta_c = rp.critical_stress / ((s - 1.0) * 1000.0 * 9.81 * d)
-    return 8.0 * max(theta - theta_c, 0.0) ** 1.5 * math.sqrt((s - 1.0) * 9.81 * d ** 3) / (1 - n)
-
-
 @pytest.mark.parametrize("dp", [0.02, 0.01, 0.005])
 def test_the_sheared_layer_at_the_bed_load_speed_carries_the_mpm_flux_at_every_dp(dp):
     """The layer the flow shears (delta of the release rule, at least one particle) at
@@ -454,7 +446,7 @@ def test_the_sheared_layer_at_the_bed_load_speed_carries_the_mpm_flux_at_every_d
     for tau_b in (2.0, 5.0, 10.0, 40.0):  # delta = 0.6 to 20 mm: below and above dp
         delta = (tau_b - rp.critical_stress) / (rp.tan_phi * 324.0 * 9.81)
         assert max(dp, delta) * bedload_speed(tau_b, dp, rp) == pytest.approx(
-            _mpm_bulk_flux(tau_b, rp), rel=1e-9)
+            mpm_bulk_flux_pvc(tau_b, rp.critical_stress), rel=1e-9)
     assert bedload_speed(rp.critical_stress, dp, rp) == 0.0
     assert bedload_speed(0.5 * rp.critical_stress, dp, rp) == 0.0
 

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import yaml
 from conftest import run_scene, series
+from helpers import mpm_bulk_flux_pvc
 
 from solver.diagnostics import Recorder, front_position
 from solver.errors import InputError
@@ -432,12 +433,8 @@ def _bed_flux_against_mpm(bedload, dp):
         sed = sediment(p)
         flux = np.sum(p.mass[sed] / p.rho[sed] * p.vx[sed]) / 0.2
         covered = np.isfinite(s.columns["surface"])
-        theta = (s.columns["tau_b"][covered] - rp.critical_stress) / rp.shields_unit
-        # Meyer-Peter & Mueller (1948) written out, per column: q_s = 8 (theta -
-        # theta_c)^1.5 sqrt((s - 1) g d^3), bulk = q_s / (1 - n)
-        d, rel, n = 0.0035, 0.54, 0.40
-        mpm = 8.0 * np.clip(theta, 0.0, None) ** 1.5 * math.sqrt(rel * 9.81 * d ** 3) / (1 - n)
-        out.append((flux, mpm.mean()))
+        mpm = mpm_bulk_flux_pvc(s.columns["tau_b"][covered], rp.critical_stress)
+        out.append((flux, mpm.mean()))  # the columns' mean: per unit width
     _channel(1.0, dp=dp, t_end=0.8, bedload=bedload, on_output=sample)
     return np.array(out)
 
