@@ -179,6 +179,10 @@ class Recorder:
         self._add(s, "bedload_removed_momentum_abs", float(tally[BEDLOAD_ABS]))
         self._add(s, "bedload_removed_energy", float(tally[BEDLOAD_KE]))
         self._add(s, "bedload_removed_momentum_x", float(tally[BEDLOAD_PX]))
+        settling = self.sim.settling
+        self._add(s, "n_settling_exchanges", settling.exchanges if settling else 0)
+        self._add(s, "settling_released_energy",
+                  settling.energy_released if settling else 0.0)
         if self.on_bed is None:
             return
         xs, zs, vol = p.x[sed], p.z[sed], p.mass[sed] / p.rho[sed]

@@ -11,7 +11,12 @@ from .errors import InputError
 from .forces import ForceParams
 from .geometry import SEDIMENT, has_water, rest_density
 from .kernel import alpha_d, smoothing_length
-from .rheology import RheologyParams, drucker_prager, soulsby_whitehouse_shields
+from .rheology import (
+    RheologyParams,
+    drucker_prager,
+    ferguson_church,
+    soulsby_whitehouse_shields,
+)
 
 
 @dataclass(frozen=True)
@@ -68,6 +73,19 @@ def bedload(sed, rho_w, g_abs, saturated) -> dict:
     return {"bedload_coefficient": sed["bedload_coefficient"] if on else 0.0,
             "bedload_exponent": sed["bedload_exponent"], "shields_unit": unit,
             "bedload_scale": d * math.sqrt(unit / rho_w) / (1.0 - n)}
+
+
+def settling(sed, rho_w, mu_w, g_abs, saturated) -> dict:
+    """The settling constants of suspended grains (solver/settling.py); none when dry."""
+    w_s = sed["settling_velocity"]
+    if w_s is None:
+        w_s = ferguson_church(sed["grain_diameter"], sed["density"] / rho_w - 1.0,
+                              mu_w / rho_w, g_abs, sed["settling_drag_c1"],
+                              sed["settling_drag_c2"])
+    on = saturated and sed["settling"] == "exchange"
+    return {"settling_velocity": w_s if on else 0.0,
+            "grain_fraction": 1.0 - sed["porosity"],
+            "hindered_exponent": sed["hindered_settling_exponent"]}
 
 
 def shear_cover(sed) -> dict:
@@ -131,7 +149,8 @@ def build_model(values) -> Model:
             surface_smoothing=sed["surface_smoothing"], shear_height=sed["shear_height"],
             **shear_cover(sed),
             roughness=sed["roughness_factor"] * sed["grain_diameter"],
-            von_karman=ph["von_karman"])
+            von_karman=ph["von_karman"],
+            **settling(sed, rho_w, mu_w, abs(g), saturated))
     diffusion = ph["density_diffusion"]
     delta_coef = 0.0 if diffusion == "none" else 2.0 * ph["delta"] * h * c0
     fp = ForceParams(

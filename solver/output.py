@@ -63,6 +63,11 @@ VARIABLES = {
         "the bed's friction on the moving grain layer (cumulative, per unit width)"),
     "bedload_removed_energy": (
         "J m-1", "kinetic energy the bed-load limit took off so far (cumulative)"),
+    "n_settling_exchanges": ("1", "exchanges of a settling suspended sediment particle "
+                             "with the water below it so far (cumulative)"),
+    "settling_released_energy": ("J m-1", "potential energy the settling exchanges "
+                                 "released so far: the work of the drag on the settling "
+                                 "grains (cumulative, per unit width)"),
     "deep_bed_displacement": ("m", "median displacement of the lower half of the initial "
                               "bed: creep of unyielded sediment"),
     "step_count": ("1", "time steps taken so far"),
@@ -77,7 +82,8 @@ TIME_ATTRS = {"units": "s", "long_name": "simulated time from the start of the r
               "standard_name": "time", "axis": "T"}
 X_ATTRS = {"units": "m", "long_name": "distance from the upstream wall", "axis": "X"}
 # cumulative counts stored as integers
-COUNTERS = ("n_suspended", "n_held", "n_releases", "n_holds", "step_count", "n_outside")
+COUNTERS = ("n_suspended", "n_held", "n_releases", "n_holds", "n_settling_exchanges",
+            "step_count", "n_outside")
 
 
 def git_commit() -> str:

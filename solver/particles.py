@@ -15,7 +15,8 @@ def _take(source, order, target):
 # arrays that carry state from step to step (permuted on every reorder)
 PERSISTENT_FLOAT = ("x", "z", "vx", "vz", "rho", "press", "mass", "mu",
                     "tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz",
-                    "vx_half", "vz_half")  # the last two: the leapfrog's u(n+1/2)
+                    "vx_half", "vz_half",  # the leapfrog's u(n+1/2)
+                    "settling_owed")  # m a suspended grain has settled (solver/settling.py)
 PERSISTENT_OTHER = ("phase", "is_fluid", "pid", "frozen")
 # per-evaluation results and the start-of-step copies of the Symplectic scheme
 WORK = ("ghost_vx_out", "ghost_vz_out", "cv", "p_eff", "gamma_dot", "drho", "ax", "az",
@@ -46,7 +47,7 @@ class Particles:
         self.mass = rho0 * model.dp * model.dp
         self.mu = model.mu[self.phase].astype(np.float64)
         for name in ("tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz",
-                     "vx_half", "vz_half"):
+                     "vx_half", "vz_half", "settling_owed"):
             setattr(self, name, np.zeros(n))
         for name in WORK:
             setattr(self, name, np.zeros(n))

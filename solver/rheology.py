@@ -53,6 +53,11 @@ class RheologyParams(NamedTuple):
     shear_cover_full: float
     roughness: float  # m, Nikuradse k_s of the bed
     von_karman: float
+    # settling of suspended grains (solver/settling.py): terminal velocity (m/s; 0: no
+    # settling), grain fraction 1 - n of the mixture and the hindered-settling exponent
+    settling_velocity: float
+    grain_fraction: float
+    hindered_exponent: float
 
 
 def drucker_prager(phi_deg, cohesion):
@@ -114,3 +119,11 @@ def sediment_viscosity(gxx, gxz, gzx, gzz, cv, p_eff, phase, is_fluid, sed_phase
         else:
             tau_y = yield_stress(p_eff[a], rp.yield_slope, rp.yield_intercept)
             mu[a] = cross_viscosity(tau_y, gd, rp.mu_bingham, rp.mu0)
+
+
+def ferguson_church(grain_diameter, relative_density, kinematic_viscosity, g_abs, c1, c2):
+    """Terminal settling velocity (m/s) of a grain: R g D^2 / (C1 nu + sqrt(0.75 C2 R g
+    D^3)), R = rho_s / rho_w - 1 (Ferguson & Church 2004)."""
+    rgd = relative_density * g_abs * grain_diameter
+    return rgd * grain_diameter / (
+        c1 * kinematic_viscosity + math.sqrt(0.75 * c2 * rgd * grain_diameter ** 2))

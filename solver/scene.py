@@ -161,6 +161,16 @@ SCHEMA = {
                          choices=("meyer_peter_muller", "none")),
         "bedload_coefficient": _pos(8.0, hi=100.0),
         "bedload_exponent": _pos(1.5, hi=5.0),
+        # settling of suspended grains, which the SPH forces cannot make sink through the
+        # water's particles (docs/sediment_model.md): a suspended particle exchanges
+        # places with the water below it once it has settled that far at the terminal
+        # velocity of Ferguson & Church (2004), w_s = R g d^2 / (C1 nu + sqrt(0.75 C2 R g
+        # d^3)) (None: from the grain), hindered by (1 - c)^n (Richardson & Zaki 1954)
+        "settling": Param("choice", "exchange", choices=("exchange", "none")),
+        "settling_velocity": Param("float", None, lo=0.0, hi=10.0, optional=True),
+        "settling_drag_c1": _pos(18.0, hi=1000.0),
+        "settling_drag_c2": _pos(1.0, hi=10.0),
+        "hindered_settling_exponent": Param("float", 2.4, lo=0.0, hi=10.0, lo_closed=True),
     },
     "bed": {
         "grid": Param("interval", None, optional=True),

@@ -32,6 +32,7 @@ from .model import build_model
 from .neighbours import NeighbourList, search_radius
 from .particles import Particles
 from .rheology import sediment_viscosity
+from .settling import Settling
 from .skeleton import (
     bed_shear_stress,
     effective_pressure,
@@ -71,6 +72,10 @@ class Simulation:
                                   if rp is not None else 0)
         # hold/release events and the momentum and energy removed by holds (yielding.py)
         self.hold_tally = np.zeros(TALLY_SIZE)
+        # suspended grains settle by exchange with the water below (settling.py)
+        self.settling = (Settling(self.p.n, rp.settling_velocity, rp.grain_fraction,
+                                  rp.hindered_exponent)
+                         if rp is not None and rp.settling_velocity > 0.0 else None)
         self.t = 0.0
         self.steps = 0
         self.force_evaluations = 0
@@ -161,7 +166,7 @@ class Simulation:
             if rp.rigid_unyielded:
                 col = self.columns
                 update_holds(p.x, p.z, p.vx, p.vz, p.ax, p.az, p.mass, p.phase, p.is_fluid,
-                             p.cv, SEDIMENT, self.column_x0, m.dp, col["surface"],
+                             p.cv, SEDIMENT, self.column_x0, m.dp, col["top"], col["surface"],
                              col["slope"], col["repose"], col["tau_b"], rp, p.frozen,
                              p.speed_cap, self.hold_tally)
             sediment_viscosity(p.gxx, p.gxz, p.gzx, p.gzz, p.cv, p.p_eff, p.phase,
@@ -262,6 +267,7 @@ class Simulation:
         self.t += dt
         self.steps += 1
         self._guard()  # before the cell search: it must not see a non-finite position
+        self._settle(dt)
         self._lap("integrator", t)
         self.sort()
         self.evaluate()
@@ -284,7 +290,18 @@ class Simulation:
         self.t += dt
         self.steps += 1
         self._guard()
+        self._settle(dt)
         self._lap("integrator", t)
+
+    def _settle(self, dt):
+        """Suspended grains settle past the water below them (solver/settling.py), at the
+        end of a step's motion and before the next evaluation: the positions, and with
+        them the neighbour list, are unchanged."""
+        if self.settling is not None:
+            self.settling.step(self.p, self.neighbours.table, self.neighbours.count,
+                               SEDIMENT, WATER, self.model.rheology.bed_fraction,
+                               self.columns["top"], self.column_x0, dt, self.model.dp,
+                               abs(self.model.gravity_z))
 
     def _next_dt(self, dt_cap):
         """The stable step (counted by its limiting criterion), capped at dt_cap."""

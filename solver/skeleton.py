@@ -22,6 +22,13 @@ def column_of(x, x_lo, dp, ncol):
 
 
 @njit(cache=True)
+def unsupported(z, top, dp):
+    """A particle whose bottom lies more than a spacing above its column's packed surface
+    has no skeleton under it (a clump in mid-water): it is carried, not bed."""
+    return z - 0.5 * dp > top + dp  # False for a wall column (top = +inf)
+
+
+@njit(cache=True)
 def volume_tops(x, phase, is_fluid, cv, mass, rho, sed_phase, x_lo, dp, bed_fraction,
                 floor, top):
     """Column surface = solid level + (volume of the column's bed particles) / dp; +inf

@@ -28,13 +28,16 @@ on a bed sloping at theta, against its velocity (sediment.stopping = coulomb), u
 is slow enough to be held; a face in excess is not braked, it fails. The regularised
 viscosity alone cannot stop such a particle: below tau_y / mu0 its stress is mu0 gdot,
 less than the yield stress, and it creeps.
+
+Only bed is held: a particle below bed_fraction, or one with no skeleton under it
+(skeleton.unsupported: a clump carried in mid-water), is released and never held.
 """
 
 import math
 
 from numba import njit
 
-from .skeleton import column_of
+from .skeleton import column_of, unsupported
 
 # entries of the tally array update_holds accumulates into
 RELEASES, HOLDS, REMOVED_PX, REMOVED_PZ, REMOVED_ABS, REMOVED_KE = range(6)
@@ -72,7 +75,7 @@ def bedload_speed(tau_b, dp, yp):
 
 @njit(cache=True)
 def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_lo, dp,
-                 surface, slope, repose, tau_b, yp, frozen, speed_cap, tally):
+                 top, surface, slope, repose, tau_b, yp, frozen, speed_cap, tally):
     """One pass of the hold/release state machine of the module docstring; adds the
     Coulomb deceleration of stopping particles to (ax, az) and sets the bed-load speed
     limit of driven ones (inf: none), which apply_speed_cap applies once the step's
@@ -85,7 +88,7 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_l
             continue
         c = column_of(x[a], x_lo, dp, ncol)
         z_s = surface[c]
-        if cv[a] < yp.bed_fraction or not math.isfinite(z_s):
+        if cv[a] < yp.bed_fraction or not math.isfinite(z_s) or unsupported(z[a], top[c], dp):
             if frozen[a]:  # no longer bed: a grain in transport is never held
                 frozen[a] = False
                 tally[RELEASES] += 1.0

@@ -148,7 +148,8 @@ def _params(**changes):
                 bedload_scale=0.0035 * math.sqrt(0.54 * 9.81 * 0.0035) / 0.6,
                 surface_smoothing=0.02, shear_height=0.02,
                 shear_cover_start=0.25, shear_cover_full=0.75, roughness=2.5 * 0.0035,
-                von_karman=0.41,
+                von_karman=0.41, settling_velocity=0.0, grain_fraction=0.6,
+                hindered_exponent=2.4,
                 stopping_deceleration=math.tan(math.radians(31.0)) * 9.81 * 324.0 / 1324.0)
     base.update(changes)
     return RheologyParams(**base)
@@ -343,10 +344,11 @@ def test_spray_over_a_dry_bed_shears_nothing_and_a_filling_flow_ramps_in(dp):
 
 
 def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01,
-               slope=None, rp=None, with_cap=False):
+               slope=None, rp=None, with_cap=False, top=0.1):
     """update_holds on one bed particle whose top lies depth_top below the surface;
     excess puts it wholly above the repose surface, on a face sloping at `slope`
-    (default: 1.0, steeper than phi, with excess; 0 without)."""
+    (default: 1.0, steeper than phi, with excess; 0 without); `top` is its column's
+    packed surface."""
     rp = rp or _params()
     surface = np.array([0.1])
     z = np.array([0.1 - depth_top - 0.5 * dp])
@@ -359,8 +361,9 @@ def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01
     ax = np.zeros(1)
     cap = np.zeros(1)
     update_holds(np.array([0.005]), z, vx, np.zeros(1), ax, np.zeros(1), np.array([0.13]),
-                 np.ones(1, np.int32), np.ones(1, np.bool_), np.ones(1), 1, 0.0, dp, surface,
-                 np.array([slope]), repose, np.array([tau_b]), rp, frozen, cap, tally)
+                 np.ones(1, np.int32), np.ones(1, np.bool_), np.ones(1), 1, 0.0, dp,
+                 np.array([top]), surface, np.array([slope]), repose, np.array([tau_b]), rp,
+                 frozen, cap, tally)
     if with_cap:
         return frozen[0], vx[0], tally, rp, ax[0], cap[0]
     return frozen[0], vx[0], tally, rp, ax[0]

@@ -83,6 +83,7 @@ def test_settled_bed_stays_and_carries_buoyant_weight(water_depth, unyielded):
     assert np.all(mass == mass[0])
     assert series(rec, "n_outside").max() == 0  # the companion: nothing through a wall
     assert series(rec, "n_suspended").max() == 0
+    assert series(rec, "n_settling_exchanges").max() == 0  # nothing in a bed settles
     assert np.nanmax(np.abs(np.asarray(rec.profiles["scour_depth"]))) < 0.25 * dp
     assert series(rec, "deep_bed_displacement").max() < 0.05 * dp  # no creep when still
     held = series(rec, "n_held")
