@@ -73,11 +73,12 @@ def settling_pairs(x, z, vz, phase, is_fluid, frozen, cv, table, count, sed_phas
             if dz / r > best_cos:
                 best_cos = dz / r
                 best = b
-        # only what the SPH forces do not already settle: the hindered velocity less
-        # the particle's own sinking through the water around it
+        # only what the SPH forces do not already settle: the hindered velocity less the
+        # particle's own sinking through the water around it (not clipped, so that the
+        # SPH jitter of a particle in a flow averages out)
         sinking = water_vz / n_water - vz[a] if n_water > 0 else 0.0
-        deficit = hindered_velocity(w_s, grain_fraction, cv[a], exponent) - max(sinking, 0.0)
-        owed[a] = min(owed[a] + max(deficit, 0.0) * dt, 2.0 * dp)
+        deficit = hindered_velocity(w_s, grain_fraction, cv[a], exponent) - sinking
+        owed[a] = min(max(owed[a] + deficit * dt, 0.0), 2.0 * dp)
         if best >= 0 and owed[a] >= z[a] - z[best]:
             owed[a] -= z[a] - z[best]
             taken[best] = True

@@ -67,13 +67,17 @@ def test_a_suspended_grain_accrues_its_hindered_settling_and_exchanges_once_owed
 
 
 def test_sinking_the_sph_forces_already_give_is_not_counted_twice():
-    """A particle already sinking through the water at w_h or faster accrues nothing."""
+    """The accrual is w_h less the particle's sinking relative to its water neighbours:
+    nothing while it sinks at w_h or faster (never a negative debt), the difference when
+    slower, and w_h plus its rise when it rises through the water."""
     x, z, phase, cv = [0.0, 0.0], [0.01, 0.0], [SEDIMENT, WATER], [0.3, 0.0]
+    w_h = 0.15 * (1.0 - 0.6 * 0.3) ** 2.4  # 0.094 m/s
     _, owed = _pairs(x, z, phase, cv, [0.0, 0.0], vz=[-0.2, 0.0])
     assert owed[0] == 0.0
-    _, owed = _pairs(x, z, phase, cv, [0.0, 0.0], vz=[-0.05, 0.0])  # half of w_h ~ 0.094
-    w_h = 0.15 * (1.0 - 0.6 * 0.3) ** 2.4
+    _, owed = _pairs(x, z, phase, cv, [0.0, 0.0], vz=[-0.25, -0.2])  # 0.05 through it
     assert owed[0] == pytest.approx((w_h - 0.05) * 1e-4)
+    _, owed = _pairs(x, z, phase, cv, [0.0, 0.0], vz=[0.05, 0.0])
+    assert owed[0] == pytest.approx((w_h + 0.05) * 1e-4)
 
 
 @pytest.mark.parametrize("case", ["bed", "held", "beside", "above"])
