@@ -170,7 +170,7 @@ SCHEMA = {
         "settling_velocity": Param("float", None, lo=0.0, hi=10.0, optional=True),
         "settling_drag_c1": _pos(18.0, hi=1000.0),
         "settling_drag_c2": _pos(1.0, hi=10.0),
-        "hindered_settling_exponent": Param("float", 2.4, lo=0.0, hi=10.0, lo_closed=True),
+        "hindered_settling_exponent": _nonneg(2.4, hi=10.0),
     },
     "bed": {
         "grid": Param("interval", None, optional=True),

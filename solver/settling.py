@@ -82,7 +82,6 @@ def settling_pairs(x, z, vz, phase, is_fluid, frozen, cv, table, count, sed_phas
         if best >= 0 and owed[a] >= z[a] - z[best]:
             owed[a] -= z[a] - z[best]
             taken[best] = True
-            taken[a] = True
             pair_a[n_pairs] = a
             pair_b[n_pairs] = best
             n_pairs += 1
