@@ -152,7 +152,11 @@ def test_a_lone_grain_settles_at_the_hindered_terminal_velocity():
     expected = hindered_velocity(rp.settling_velocity, rp.grain_fraction,
                                  track[late, 3].mean(), rp.hindered_exponent)
     assert w == pytest.approx(expected, rel=0.12)
+    # straight down: each partner lies within 45 deg of the vertical, so a bias to one
+    # side would show as a drift of several spacings over 14 exchanges
     assert abs(track[-1, 2] - track[0, 2]) < sim.model.dp
+    # the exchanges do the settling: the SPH forces alone sink it ~1 dp (next test), so
+    # at least half the fall, one exchange a spacing, is theirs
     assert sim.settling.exchanges > 0.5 * (track[0, 1] - track[-1, 1]) / sim.model.dp
 
 
