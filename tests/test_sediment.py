@@ -168,8 +168,12 @@ def _at_rest(rec):
 def test_face_steeper_than_phi_fails_and_comes_to_rest_near_phi():
     """Case 6 (failing half), unyielded = rigid, dp = 0.005: a phi + 15 deg face under
     water, leaning on the upstream wall and ending on the floor, fails, comes to rest
-    within 2.5 s (held again) and its angle at rest lies in REST_BAND."""
-    sim, rec, _ = _slope_run(PHI + 15.0, dp=0.005, t_end=2.5)
+    within 2.5 s (held again) and its angle at rest lies in REST_BAND. The tank is cut
+    to 0.35 m and the water to 0.11 m (3 cm over the crest): a face at rest no gentler
+    than the band's low side ends by crest + height / tan(24 deg) = 0.23 m, so the
+    scene's further 0.25 m of tank and 4 cm of water take no part and only cost time."""
+    sim, rec, _ = _slope_run(PHI + 15.0, dp=0.005, t_end=2.5,
+                             extra=("tank.length=0.35", "water_layer.depth=0.11"))
     height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
     assert sim.scene.get("sediment.friction_angle_deg") == PHI
     assert series(rec, "n_releases")[-1] > 0 and series(rec, "n_holds")[-1] > 0

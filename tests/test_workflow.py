@@ -3,6 +3,7 @@ copy of the project; the default profile's schedule; the cluster-generic profile
 local submit command; re-runs touch only what changed."""
 
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -44,6 +45,21 @@ def two_thread_runs(output: str) -> list:
 def scheduled(output: str, rule: str) -> int:
     m = re.search(rf"^{rule}\s+(\d+)\s*$", output, re.M)
     return int(m.group(1)) if m else 0
+
+
+@pytest.fixture(scope="module", autouse=True)
+def shared_kernel_cache(tmp_path_factory):
+    """One compiled-kernel cache for every project copy of this module: the jobs take
+    NUMBA_CACHE_DIR from the environment before the config's numba_cache_dir, so only the
+    first copy compiles (about half a minute a copy otherwise). Each copy runs the same
+    installed solver, so the cached kernels are the ones it would compile."""
+    before = os.environ.get("NUMBA_CACHE_DIR")
+    os.environ["NUMBA_CACHE_DIR"] = str(tmp_path_factory.mktemp("numba_cache"))
+    yield
+    if before is None:
+        del os.environ["NUMBA_CACHE_DIR"]
+    else:
+        os.environ["NUMBA_CACHE_DIR"] = before
 
 
 @pytest.fixture(scope="module")
@@ -364,7 +380,6 @@ def test_kill_9_then_the_same_command_finishes(tmp_path):
     """The workflow killed with SIGKILL mid-run: its running solver job stops by itself
     (no orphan writing into results/), and the same command finishes the study with
     nothing to unlock or rerun by hand."""
-    import os
     import signal
     import time
 
