@@ -144,3 +144,19 @@ def test_snapshots_are_vtk_particles(tmp_path):
     assert [float(d.get("timestep")) for d in sets] == pytest.approx([0.0, 0.05, 0.1])
     assert [(out / d.get("file")).resolve() for d in sets] == [f.resolve() for f in files]
     assert not list(out.glob(".particles.*"))  # no staging folder left
+
+
+@pytest.mark.parametrize("args, parameter", [
+    (["study_case", "--reach", "2.0", "1.0"], "--reach"),
+    (["study_case", "--every", "0"], "--every"),
+    (["still_water"], "scene"),
+    (["study_case", "--set", "apron.lenght=1"], "apron.lenght"),
+])
+def test_transport_split_refuses_bad_input_in_one_line(capsys, args, parameter):
+    """python -m solver.analysis.transport: exit 2 and one `error:` line naming the
+    parameter, before any step is run (nothing is printed on stdout)."""
+    from solver.analysis.transport import main
+
+    assert main(args + ["--t-end", "0.01"]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.startswith(f"error: {parameter}") and err.count("\n") == 1

@@ -481,6 +481,40 @@ def test_without_the_bed_load_limit_a_whole_particle_moves_at_the_flow_s_speed()
     assert np.all(fluxes[:, 0] > 2.0 * fluxes[:, 1]), fluxes
 
 
+@pytest.mark.parametrize("bedload", ["meyer_peter_muller", "none"])
+def test_flux_split_puts_the_channel_s_bed_load_in_the_class_that_carries_it(bedload):
+    """solver.analysis.transport on the channel of the two tests above (dp = 0.01,
+    0.6-0.8 s: bed load only, no face, nothing lifted). With the limit the capped class
+    carries the flux, within [0.85, 1.05] of MPM by the helper's own formula (the band
+    of the flux test above), and every other class under 5 % of it (a grain or two
+    jostled off the bed, not a transport route). Without it the same grains fall in the
+    uncapped `driven` class, which carries the several-fold flux of the test above, and
+    the capped class nothing: the split follows the state, not the scene."""
+    from solver.analysis.transport import CLASSES, flux_split
+
+    rows = []
+
+    def sample(s):
+        if s.t > 0.575:
+            covered = np.isfinite(s.columns["surface"])
+            mpm = mpm_bulk_flux_pvc(s.columns["tau_b"][covered],
+                                    s.model.rheology.critical_stress).mean()
+            rows.append((flux_split(s, 0.0, 0.2), mpm))
+    _channel(1.0, dp=0.01, t_end=0.8, bedload=bedload, on_output=sample)
+    assert len(rows) == 5
+    carrier = "bed_load" if bedload != "none" else "driven"
+    for split, mpm in rows:
+        total = sum(split[f"{c}_flux"] for c in CLASSES)
+        if bedload != "none":
+            assert 0.85 < split["bed_load_flux"] / mpm < 1.05, split
+            assert split["mpm_flux"] == pytest.approx(mpm, rel=1e-9)
+        else:
+            assert split["driven_flux"] > 2.0 * mpm and split["bed_load_flux"] == 0.0
+            assert math.isnan(split["mpm_flux"])
+        others = [abs(split[f"{c}_flux"]) for c in CLASSES if c != carrier]
+        assert max(others) < 0.05 * total, split
+
+
 def test_erosion_onset_follows_the_shields_threshold():
     """Erosion onset (docs/sediment_model.md): a flow whose bed shear stress stays
     below the critical Shields stress (0.2 m/s2 for 0.5 s: ~0.1 m/s, tau_b ~ 0.1 Pa
