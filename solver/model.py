@@ -65,23 +65,32 @@ def critical_stress(sed, rho_w, mu_w, g_abs) -> float:
     return theta * (sed["density"] - rho_w) * g_abs * sed["grain_diameter"]
 
 
-def bedload(sed, rho_w, g_abs, saturated) -> dict:
-    """The bed-load limit's constants (solver/yielding.py); none for a dry bed."""
-    d, n = sed["grain_diameter"], sed["porosity"]
-    unit = (sed["density"] - rho_w) * g_abs * d
-    on = saturated and sed["bedload"] == "meyer_peter_muller"
-    return {"bedload_coefficient": sed["bedload_coefficient"] if on else 0.0,
-            "bedload_exponent": sed["bedload_exponent"], "shields_unit": unit,
-            "bedload_scale": d * math.sqrt(unit / rho_w) / (1.0 - n)}
-
-
-def settling(sed, rho_w, mu_w, g_abs, saturated) -> dict:
-    """The settling constants of suspended grains (solver/settling.py); none when dry."""
+def terminal_velocity(sed, rho_w, mu_w, g_abs) -> float:
+    """w_s of one grain: given, or Ferguson & Church (2004) from the grain."""
     w_s = sed["settling_velocity"]
     if w_s is None:
         w_s = ferguson_church(sed["grain_diameter"], sed["density"] / rho_w - 1.0,
                               mu_w / rho_w, g_abs, sed["settling_drag_c1"],
                               sed["settling_drag_c2"])
+    return w_s
+
+
+def bedload(sed, rho_w, mu_w, g_abs, saturated) -> dict:
+    """The bed-load limit's constants (solver/yielding.py); none for a dry bed."""
+    d, n = sed["grain_diameter"], sed["porosity"]
+    unit = (sed["density"] - rho_w) * g_abs * d
+    on = saturated and sed["bedload"] == "meyer_peter_muller"
+    w_s = terminal_velocity(sed, rho_w, mu_w, g_abs)
+    return {"bedload_coefficient": sed["bedload_coefficient"] if on else 0.0,
+            "bedload_exponent": sed["bedload_exponent"], "shields_unit": unit,
+            "bedload_scale": d * math.sqrt(unit / rho_w) / (1.0 - n),
+            "bedload_near_bed": sed["bedload_scope"] == "near_bed",
+            "bedload_layer": sed["bedload_layer"], "suspension_stress": rho_w * w_s * w_s}
+
+
+def settling(sed, rho_w, mu_w, g_abs, saturated) -> dict:
+    """The settling constants of suspended grains (solver/settling.py); none when dry."""
+    w_s = terminal_velocity(sed, rho_w, mu_w, g_abs)
     on = saturated and sed["settling"] == "exchange"
     return {"settling_velocity": w_s if on else 0.0,
             "grain_fraction": 1.0 - sed["porosity"],
@@ -143,7 +152,7 @@ def build_model(values) -> Model:
             rho_buoyant=rho_buoyant,
             critical_stress=critical_stress(sed, rho_w, mu_w, abs(g)) if saturated else 0.0,
             rest_speed=sed["rest_speed"], hold_ratio=sed["hold_ratio"],
-            **bedload(sed, rho_w, abs(g), saturated),
+            **bedload(sed, rho_w, mu_w, abs(g), saturated),
             stopping_deceleration=(tan_phi * abs(g) * rho_buoyant / rho_s
                                    if sed["stopping"] == "coulomb" else 0.0),
             surface_smoothing=sed["surface_smoothing"], shear_height=sed["shear_height"],

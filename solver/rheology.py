@@ -43,6 +43,11 @@ class RheologyParams(NamedTuple):
     bedload_exponent: float
     shields_unit: float
     bedload_scale: float
+    # sediment.bedload_scope = near_bed; the height (m) above the packed bed within which
+    # a lifted grain is bed load; Bagnold's suspension threshold rho_w w_s^2 (Pa)
+    bedload_near_bed: bool
+    bedload_layer: float
+    suspension_stress: float
     # m/s2, Coulomb deceleration of a stopping particle (solver/yielding.py); 0: none
     stopping_deceleration: float
     surface_smoothing: float  # m, half-width of the bed-surface smoothing

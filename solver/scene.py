@@ -161,6 +161,12 @@ SCHEMA = {
                          choices=("meyer_peter_muller", "none")),
         "bedload_coefficient": _pos(8.0, hi=100.0),
         "bedload_exponent": _pos(1.5, hi=5.0),
+        # which grains the limit covers: bed grains on their skeleton that the flow
+        # drives (bed), or also those it drives off a face steeper than phi and grains
+        # lifted less than bedload_layer (m) off the packed bed while the bed shear
+        # stress is below Bagnold's suspension threshold rho_w w_s^2 (near_bed)
+        "bedload_scope": Param("choice", "near_bed", choices=("bed", "near_bed")),
+        "bedload_layer": _pos(0.01, hi=0.2),
         # settling of suspended grains, which the SPH forces cannot make sink through the
         # water's particles (docs/sediment_model.md): a suspended particle exchanges
         # places with the water below it once it has settled that far at the terminal

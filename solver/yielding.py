@@ -19,7 +19,10 @@ With sediment.bedload = meyer_peter_muller, a released bed particle the flow dri
 (neither stopping nor on a face in excess) is slowed after each step to the mean speed at
 which the layer the flow shears (at least one particle thick) carries the bed-load flux
 of Meyer-Peter & Mueller (1948) for its column's stress: a whole released particle would
-otherwise carry a flux that grows with dp.
+otherwise carry a flux that grows with dp. sediment.bedload_scope = near_bed extends the
+limit to the grains the flow drives off a face in excess and to grains lifted less than
+sediment.bedload_layer off the packed bed where the bed shear stress is too weak to
+suspend them (lifted_bed_load).
 
 A released bed particle that meets the hold's conditions but its speed is stopping: no
 flow drives it and it slides on grains or a floor the friction angle holds. It is
@@ -74,6 +77,16 @@ def bedload_speed(tau_b, dp, yp):
 
 
 @njit(cache=True)
+def lifted_bed_load(z, z_s, top, tau_b, dp, yp):
+    """sediment.bedload_scope = near_bed: a grain that is not bed (c_v below bed_fraction
+    or off its skeleton) but lies within bedload_layer above its column's packed bed,
+    where the flow is too weak to suspend grains (tau_b below rho_w w_s^2, Bagnold's
+    criterion u* = w_s), moves as bed load, not with the water."""
+    return (yp.bedload_near_bed and yp.bedload_coefficient > 0.0 and math.isfinite(z_s)
+            and tau_b < yp.suspension_stress and z - 0.5 * dp < top + yp.bedload_layer)
+
+
+@njit(cache=True)
 def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_lo, dp,
                  top, surface, slope, repose, tau_b, yp, frozen, speed_cap, tally):
     """One pass of the hold/release state machine of the module docstring; adds the
@@ -92,6 +105,10 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_l
             if frozen[a]:  # no longer bed: a grain in transport is never held
                 frozen[a] = False
                 tally[RELEASES] += 1.0
+            if lifted_bed_load(z[a], z_s, top[c], tau_b[c], dp, yp):
+                # the rest speed, not 0: a grain that is not bed is never held, and a
+                # zero limit would pin it in the water
+                speed_cap[a] = max(bedload_speed(tau_b[c], dp, yp), yp.rest_speed)
             continue
         depth_top = max(z_s - z[a] - 0.5 * dp, 0.0)
         ratio = drive_ratio(tau_b[c], depth_top, yp)
@@ -113,9 +130,12 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_l
                     speed2 * (1.0 + slope[c] * slope[c]))
                 ax[a] -= brake * vx[a]
                 az[a] -= brake * vz[a]
-            elif yp.bedload_coefficient > 0.0 and not (stopping or excess):
+            elif yp.bedload_coefficient > 0.0 and not stopping and (
+                    not excess or (yp.bedload_near_bed and ratio >= yp.hold_ratio)):
                 # the sheared layer carries the bed-load flux of its stress, whatever
-                # the number of particles it spans (one, partly sheared, below dp)
+                # the number of particles it spans (one, partly sheared, below dp); with
+                # near_bed also where the flow drives grains off a face in excess (the
+                # face fails by gravity, the flow carries off it what it carries off a bed)
                 speed_cap[a] = bedload_speed(tau_b[c], dp, yp)
             elif stopping:
                 frozen[a] = True

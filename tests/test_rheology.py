@@ -146,6 +146,8 @@ def _params(**changes):
                 hold_ratio=0.5, bedload_coefficient=0.0,
                 bedload_exponent=1.5, shields_unit=540.0 * 9.81 * 0.0035,
                 bedload_scale=0.0035 * math.sqrt(0.54 * 9.81 * 0.0035) / 0.6,
+                bedload_near_bed=False, bedload_layer=0.01,
+                suspension_stress=1000.0 * 0.151**2,
                 surface_smoothing=0.02, shear_height=0.02,
                 shear_cover_start=0.25, shear_cover_full=0.75, roughness=2.5 * 0.0035,
                 von_karman=0.41, settling_velocity=0.0, grain_fraction=0.6,
@@ -344,11 +346,11 @@ def test_spray_over_a_dry_bed_shears_nothing_and_a_filling_flow_ramps_in(dp):
 
 
 def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01,
-               slope=None, rp=None, with_cap=False, top=0.1):
+               slope=None, rp=None, with_cap=False, top=0.1, cv=1.0):
     """update_holds on one bed particle whose top lies depth_top below the surface;
     excess puts it wholly above the repose surface, on a face sloping at `slope`
     (default: 1.0, steeper than phi, with excess; 0 without); `top` is its column's
-    packed surface."""
+    packed surface, cv its sediment volume fraction."""
     rp = rp or _params()
     surface = np.array([0.1])
     z = np.array([0.1 - depth_top - 0.5 * dp])
@@ -361,7 +363,7 @@ def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01
     ax = np.zeros(1)
     cap = np.zeros(1)
     update_holds(np.array([0.005]), z, vx, np.zeros(1), ax, np.zeros(1), np.array([0.13]),
-                 np.ones(1, np.int32), np.ones(1, np.bool_), np.ones(1), 1, 0.0, dp,
+                 np.ones(1, np.int32), np.ones(1, np.bool_), np.array([cv]), 1, 0.0, dp,
                  np.array([top]), surface, np.array([slope]), repose, np.array([tau_b]), rp,
                  frozen, cap, tally)
     if with_cap:
@@ -459,10 +461,12 @@ def test_the_sheared_layer_at_the_bed_load_speed_carries_the_mpm_flux_at_every_d
     ("partly sheared", True),  # tau_c < tau_b < the strength at the particle's bottom
     ("sheared through", True),  # a resolved sheet: each grain at its mean speed at most
     ("stopping", False),  # no drive: the Coulomb brake, not the bed-load limit
-    ("face", False),  # a face steeper than phi fails under gravity
+    ("face", False),  # scope bed: a face steeper than phi fails under gravity (near_bed
+                      # limits what the flow drives off it: the tests below)
     ("off", False),  # sediment.bedload = none
 ])
 def test_the_bed_load_limit_applies_to_driven_bed_grains_only(case, limited):
+    """sediment.bedload_scope = bed (_params): only driven bed grains are limited."""
     rp = _params(**MPM)
     dp = 0.01
     bottom = rp.critical_stress + rp.tan_phi * 324.0 * 9.81 * dp  # strength at its bottom
@@ -470,6 +474,59 @@ def test_the_bed_load_limit_applies_to_driven_bed_grains_only(case, limited):
              "stopping": 0.0, "face": 0.5 * bottom, "off": 0.5 * bottom}[case]
     out = _one_grain(tau_b, speed=3.0, held=False, dp=dp, excess=case == "face",
                      rp=_params() if case == "off" else rp, with_cap=True)
+    assert not out[0]
+    if limited:
+        assert out[5] == pytest.approx(bedload_speed(tau_b, dp, rp), rel=1e-12)
+        assert 0.0 < out[5] < 3.0
+    else:
+        assert out[5] == math.inf
+
+
+NEAR_BED = dict(MPM, bedload_near_bed=True)
+
+
+@pytest.mark.parametrize("case, tau_factor, above, limited", [
+    # (tau_b in units of tau_c; the grain's bottom above the packed bed, in dp)
+    ("lifted, weak flow", 4.0, 0.5, True),  # u* < w_s: bed load, at the MPM speed
+    ("lifted, below Shields", 0.5, 0.5, True),  # MPM carries nothing: the rest speed
+    ("lifted, suspending flow", None, 0.5, False),  # tau_b above rho_w w_s^2
+    ("lifted above the layer", 4.0, 1.5, False),  # above bedload_layer (one dp here)
+    ("lifted, scope bed", 4.0, 0.5, False),  # sediment.bedload_scope = bed
+])
+def test_near_bed_scope_carries_lifted_grains_as_bed_load_below_suspension(
+        case, tau_factor, above, limited):
+    """With bedload_scope = near_bed a grain that is not bed (c_v 0.3 < bed_fraction)
+    but lies within bedload_layer of the packed bed moves at most at the bed-load speed of
+    its column's stress (never below the rest speed, so it is not pinned in the water)
+    while tau_b < rho_w w_s^2; a suspending flow, a grain higher up, or the bed scope
+    leave it to the water (no limit)."""
+    dp = 0.01
+    rp = _params(**(MPM if case.endswith("scope bed") else NEAR_BED), bedload_layer=dp)
+    tau_b = 1.5 * rp.suspension_stress if tau_factor is None \
+        else tau_factor * rp.critical_stress
+    # bottom at `above` dp over the packed top (0.1): top of the grain at 0.1 + (above + 1) dp
+    out = _one_grain(tau_b, speed=3.0, held=False, dp=dp, depth_top=-(above + 1.0) * dp,
+                     rp=rp, with_cap=True, cv=0.3)
+    assert not out[0] and out[1] == 3.0  # never held, its velocity left to apply_speed_cap
+    if limited:
+        assert out[5] == pytest.approx(max(bedload_speed(tau_b, dp, rp), rp.rest_speed),
+                                       rel=1e-12)
+        # at 4 tau_c the MPM layer speed (0.03 m/s) exceeds the rest speed (0.01)
+        assert (out[5] > rp.rest_speed) == (tau_factor == 4.0)
+    else:
+        assert out[5] == math.inf
+
+
+@pytest.mark.parametrize("drive, limited", [(0.5, True), (0.0, False)])
+def test_near_bed_scope_caps_what_the_flow_drives_off_a_face(drive, limited):
+    """On a face in excess the near_bed scope limits the grains the flow drives (drive
+    at or above hold_ratio of the strength) to the bed-load speed; with no drive the face
+    fails under gravity, unlimited, as in the bed scope."""
+    rp = _params(**NEAR_BED)
+    dp = 0.01
+    bottom = rp.critical_stress + rp.tan_phi * 324.0 * 9.81 * dp
+    tau_b = drive * bottom
+    out = _one_grain(tau_b, speed=3.0, held=False, dp=dp, excess=True, rp=rp, with_cap=True)
     assert not out[0]
     if limited:
         assert out[5] == pytest.approx(bedload_speed(tau_b, dp, rp), rel=1e-12)

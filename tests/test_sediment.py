@@ -417,11 +417,13 @@ def test_no_barrier_means_no_barrier_particles():
     assert math.isclose(z1 - z0, 0.05)
 
 
-def _channel(acceleration, dp=0.01, t_end=0.5, bedload="none", on_output=None):
+def _channel(acceleration, dp=0.01, t_end=0.5, bedload="none", on_output=None,
+             scope="near_bed"):
     """A periodic channel: a 0.05 m PVC bed under 0.10 m of water pushed along x by a
     body force (the flow speeds up as ~ acceleration x t)."""
     raw = {"tank": {"length": 0.2, "height": 0.2, "periodic_x": True},
-           "sediment": {"material": "pvc", "unyielded": "rigid", "bedload": bedload},
+           "sediment": {"material": "pvc", "unyielded": "rigid", "bedload": bedload,
+                        "bedload_scope": scope},
            "fluid": {"bed": {"phase": "sediment", "x": [0.0, 0.2], "z": [0.0, 0.05]},
                      "water": {"phase": "water", "x": [0.0, 0.2], "z": [0.05, 0.15]}},
            "physics": {"body_force_x": acceleration},
@@ -481,15 +483,20 @@ def test_without_the_bed_load_limit_a_whole_particle_moves_at_the_flow_s_speed()
     assert np.all(fluxes[:, 0] > 2.0 * fluxes[:, 1]), fluxes
 
 
-@pytest.mark.parametrize("bedload", ["meyer_peter_muller", "none"])
-def test_flux_split_puts_the_channel_s_bed_load_in_the_class_that_carries_it(bedload):
+@pytest.mark.parametrize("bedload, scope", [("meyer_peter_muller", "near_bed"),
+                                            ("none", "near_bed"),
+                                            ("meyer_peter_muller", "bed")])
+def test_flux_split_puts_the_channel_s_bed_load_in_the_class_that_carries_it(bedload,
+                                                                            scope):
     """solver.analysis.transport on the channel of the two tests above (dp = 0.01,
     0.6-0.8 s: bed load only, no face, nothing lifted). With the limit the capped class
     carries the flux, within [0.85, 1.05] of MPM by the helper's own formula (the band
     of the flux test above), and every other class under 5 % of it (a grain or two
     jostled off the bed, not a transport route). Without it the same grains fall in the
     uncapped `driven` class, which carries the several-fold flux of the test above, and
-    the capped class nothing: the split follows the state, not the scene."""
+    the capped class nothing: the split follows the state, not the scene. The bed scope,
+    which does not limit grains lifted off the bed, carries plain bed load the same way.
+    """
     from solver.analysis.transport import CLASSES, flux_split
 
     rows = []
@@ -500,7 +507,7 @@ def test_flux_split_puts_the_channel_s_bed_load_in_the_class_that_carries_it(bed
             mpm = mpm_bulk_flux_pvc(s.columns["tau_b"][covered],
                                     s.model.rheology.critical_stress).mean()
             rows.append((flux_split(s, 0.0, 0.2), mpm))
-    _channel(1.0, dp=0.01, t_end=0.8, bedload=bedload, on_output=sample)
+    _channel(1.0, dp=0.01, t_end=0.8, bedload=bedload, on_output=sample, scope=scope)
     assert len(rows) == 5
     carrier = "bed_load" if bedload != "none" else "driven"
     for split, mpm in rows:

@@ -21,8 +21,9 @@ from ..simulation import Simulation
 # the states, in the order of the hold/release pass's own tests
 CLASSES = (
     "held",          # bed held at rest
-    "bed_load",      # driven bed grains under the bed-load speed limit
-    "face",          # on a face steeper than phi: exempt from the limit, it must fail
+    "bed_load",      # grains under the bed-load speed limit (driven bed grains; with
+                     # sediment.bedload_scope = near_bed also on a face or lifted)
+    "face",          # on a face steeper than phi, not limited: it fails under gravity
     "stopping",      # braked by Coulomb friction, no flow drive
     "off_skeleton",  # bed by c_v, but more than a spacing above its column's packed bed
     "suspended",     # c_v below sediment.bed_fraction
@@ -47,10 +48,12 @@ def transport_classes(sim: Simulation) -> np.ndarray:
     out[sed] = CLASSES.index("driven")
     out[sed & (ratio < rp.hold_ratio)] = CLASSES.index("stopping")
     out[sed & excess] = CLASSES.index("face")
-    out[sed & np.isfinite(p.speed_cap)] = CLASSES.index("bed_load")
     out[sed & p.frozen] = CLASSES.index("held")
     out[sed & (off | ~np.isfinite(col["surface"][c]))] = CLASSES.index("off_skeleton")
     out[sed & (p.cv < rp.bed_fraction)] = CLASSES.index("suspended")
+    # last: with bedload_scope = near_bed the limit also covers grains on a face and
+    # grains lifted off the bed
+    out[sed & np.isfinite(p.speed_cap)] = CLASSES.index("bed_load")
     return out
 
 
