@@ -441,6 +441,7 @@ def test_hold_has_hysteresis(tau_factor, speed, held_after):
 
 
 MPM = dict(bedload_coefficient=8.0, bedload_exponent=1.5)
+NEAR_BED = dict(MPM, bedload_near_bed=True)  # sediment.bedload_scope = near_bed
 
 
 @pytest.mark.parametrize("dp", [0.02, 0.01, 0.005])
@@ -464,15 +465,20 @@ def test_the_sheared_layer_at_the_bed_load_speed_carries_the_mpm_flux_at_every_d
     ("face", False),  # scope bed: a face steeper than phi fails under gravity (near_bed
                       # limits what the flow drives off it: the tests below)
     ("off", False),  # sediment.bedload = none
+    # bedload_scope = near_bed: what the flow drives off a face is bed load; a face with
+    # no drive fails under gravity, unlimited
+    ("face, near_bed", True),
+    ("face, near_bed, no drive", False),
 ])
 def test_the_bed_load_limit_applies_to_driven_bed_grains_only(case, limited):
-    """sediment.bedload_scope = bed (_params): only driven bed grains are limited."""
-    rp = _params(**MPM)
+    """sediment.bedload_scope = bed (_params): only driven bed grains are limited;
+    near_bed adds the grains the flow drives off a face."""
+    rp = _params(**(NEAR_BED if "near_bed" in case else MPM))
     dp = 0.01
     bottom = rp.critical_stress + rp.tan_phi * 324.0 * 9.81 * dp  # strength at its bottom
-    tau_b = {"partly sheared": 0.5 * bottom, "sheared through": 3.0 * bottom,
-             "stopping": 0.0, "face": 0.5 * bottom, "off": 0.5 * bottom}[case]
-    out = _one_grain(tau_b, speed=3.0, held=False, dp=dp, excess=case == "face",
+    tau_b = 0.0 if case in ("stopping", "face, near_bed, no drive") else \
+        3.0 * bottom if case == "sheared through" else 0.5 * bottom
+    out = _one_grain(tau_b, speed=3.0, held=False, dp=dp, excess=case.startswith("face"),
                      rp=_params() if case == "off" else rp, with_cap=True)
     assert not out[0]
     if limited:
@@ -480,9 +486,6 @@ def test_the_bed_load_limit_applies_to_driven_bed_grains_only(case, limited):
         assert 0.0 < out[5] < 3.0
     else:
         assert out[5] == math.inf
-
-
-NEAR_BED = dict(MPM, bedload_near_bed=True)
 
 
 @pytest.mark.parametrize("case, tau_factor, above, limited", [
@@ -513,24 +516,6 @@ def test_near_bed_scope_carries_lifted_grains_as_bed_load_below_suspension(
                                        rel=1e-12)
         # at 4 tau_c the MPM layer speed (0.03 m/s) exceeds the rest speed (0.01)
         assert (out[5] > rp.rest_speed) == (tau_factor == 4.0)
-    else:
-        assert out[5] == math.inf
-
-
-@pytest.mark.parametrize("drive, limited", [(0.5, True), (0.0, False)])
-def test_near_bed_scope_caps_what_the_flow_drives_off_a_face(drive, limited):
-    """On a face in excess the near_bed scope limits the grains the flow drives (drive
-    at or above hold_ratio of the strength) to the bed-load speed; with no drive the face
-    fails under gravity, unlimited, as in the bed scope."""
-    rp = _params(**NEAR_BED)
-    dp = 0.01
-    bottom = rp.critical_stress + rp.tan_phi * 324.0 * 9.81 * dp
-    tau_b = drive * bottom
-    out = _one_grain(tau_b, speed=3.0, held=False, dp=dp, excess=True, rp=rp, with_cap=True)
-    assert not out[0]
-    if limited:
-        assert out[5] == pytest.approx(bedload_speed(tau_b, dp, rp), rel=1e-12)
-        assert 0.0 < out[5] < 3.0
     else:
         assert out[5] == math.inf
 
