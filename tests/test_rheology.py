@@ -462,8 +462,7 @@ def test_the_sheared_layer_at_the_bed_load_speed_carries_the_mpm_flux_at_every_d
     ("partly sheared", True),  # tau_c < tau_b < the strength at the particle's bottom
     ("sheared through", True),  # a resolved sheet: each grain at its mean speed at most
     ("stopping", False),  # no drive: the Coulomb brake, not the bed-load limit
-    ("face", False),  # scope bed: a face steeper than phi fails under gravity (near_bed
-                      # limits what the flow drives off it: the tests below)
+    ("face", False),  # scope bed: a face steeper than phi fails under gravity
     ("off", False),  # sediment.bedload = none
     # bedload_scope = near_bed: what the flow drives off a face is bed load; a face with
     # no drive fails under gravity, unlimited
