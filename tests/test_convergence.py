@@ -12,6 +12,7 @@ from solver.analysis.convergence import (
     coarse_uncertainty,
     gci_sampling_interval,
     knob_summary,
+    ladder_steps,
     ladder_table,
     observed_order,
     spread_uncertainty,
@@ -193,6 +194,106 @@ def _levels():
                          "steps": 1, "wall_time_s": wall,
                          "max_scour_depth": 0.04 + 3 * dp**2 + e * s})
     return pd.DataFrame(rows)
+
+
+def _samples(mean, std, n):
+    """n values with exactly this mean and sample standard deviation (ddof 1)."""
+    z = np.linspace(-1.0, 1.0, n)
+    return mean + std * (z - z.mean()) / np.std(z, ddof=1)
+
+
+def test_welch_interval_of_moments_is_scipy_s_welch_interval_of_the_samples():
+    """The ladder keeps each level's mean, spread and size only: the interval from those
+    must be the one scipy's Welch test gives on the samples themselves."""
+    from scipy import stats
+
+    from solver.analysis.ensemble import welch_interval_of_moments
+
+    a, b = _samples(0.0268, 0.0018, 6), _samples(0.0263, 0.0020, 12)
+    ci = stats.ttest_ind(a, b, equal_var=False).confidence_interval(0.95)
+    d, lo, hi = welch_interval_of_moments(0.0268, 0.0018, 6, 0.0263, 0.0020, 12)
+    assert d == pytest.approx(0.0005, rel=1e-12)
+    assert (lo, hi) == pytest.approx((ci.low, ci.high), rel=1e-9)
+
+
+# the measured no-barrier ladder (12.5 / 8.33 / 5 mm, K = 12 / 12 / 6): the two finest
+# levels 0.4 mm apart with 2 mm spreads, the coarsest 6.2 mm above them
+MEASURED = {"mean": [0.026755, 0.026348, 0.032565], "std": [0.00182, 0.00204, 0.00598],
+            "k": [6, 12, 12]}
+
+
+def test_two_finest_levels_within_their_spread_read_as_converged_not_oscillatory():
+    """The means alone call this ladder oscillatory (the finest step has the other sign),
+    but that step is a tenth of its own standard error: the ladder has converged within
+    the spread from the middle level on, and its error bound is the GCI of the largest
+    finest step the 95 % interval allows, at the formal order with Fs = 3."""
+    from scipy import stats
+
+    res = ladder_steps(LADDER, MEASURED["mean"], MEASURED["std"], MEASURED["k"], 2.0)
+    assert observed_order(LADDER, MEASURED["mean"], 2.0)["kind"] == "oscillatory"
+    assert res["verdict"] == "converged within spread"
+    assert not res["finest_step_resolved"] and res["coarse_step_resolved"]
+    ci = stats.ttest_ind(_samples(0.026348, 0.00204, 12), _samples(0.026755, 0.00182, 6),
+                         equal_var=False).confidence_interval(0.95)
+    r21 = LADDER[1] / LADDER[0]
+    expected = 3.0 * max(abs(ci.low), abs(ci.high)) / (r21**2 - 1.0)
+    assert res["uncertainty_bound"] == pytest.approx(expected, rel=1e-9)
+
+
+def test_a_resolved_ladder_keeps_the_kind_of_its_means():
+    """Steps far outside the spread: a second-order ladder is monotone with its GCI as the
+    bound; with the finest step reversed (a tenth of the coarse one, still 45 standard
+    errors) the ladder is oscillatory, with no bound."""
+    f = 0.04 + 3.0 * LADDER**2
+    sd = [1e-6] * 3
+    res = ladder_steps(LADDER, f, sd, [6, 6, 6], 2.0)
+    assert res["verdict"] == "monotone" and res["finest_step_resolved"]
+    assert res["uncertainty_bound"] == pytest.approx(observed_order(LADDER, f, 2.0)
+                                                     ["uncertainty"], rel=1e-12)
+    f_osc = np.array([f[1] + 0.1 * (f[2] - f[1]), f[1], f[2]])  # e21 = -e32 / 10
+    res = ladder_steps(LADDER, f_osc, sd, [6, 6, 6], 2.0)
+    assert res["verdict"] == "oscillatory" and math.isnan(res["uncertainty_bound"])
+
+
+def test_a_resolved_finest_step_above_an_unresolved_one_is_not_converged():
+    """The bed scope's barrier ladder (20.0 / 20.9 / 24.9 mm at 12.5 / 8.33 / 5 mm, sd 1.2
+    / 0.9 / 2.3 mm, K = 6): S rises by 4.0 mm at the finest step (resolved) after 0.9 mm
+    (inside the spread). It still changes at the finest level, so it has not converged,
+    whatever order the means suggest, and there is no bound."""
+    res = ladder_steps(LADDER, [0.0249, 0.0209, 0.0200], [0.0023, 0.0009, 0.0012],
+                       [6, 6, 6], 2.0)
+    assert res["finest_step_resolved"] and not res["coarse_step_resolved"]
+    assert res["verdict"] == "not converged" and math.isnan(res["uncertainty_bound"])
+
+
+@pytest.mark.parametrize("std, k", [([0.006] * 3, [6, 6, 6]), ([np.nan] * 3, [1, 1, 1])])
+def test_a_ladder_the_spread_hides_or_without_spread_is_not_resolved(std, k):
+    """The measured means with the coarsest level's spread at every level (neither step
+    outside its interval), or one run a level (no interval at all): nothing to call."""
+    res = ladder_steps(LADDER, MEASURED["mean"], std, k, 2.0)
+    assert res["verdict"] == "not resolved" and math.isnan(res["uncertainty_bound"])
+    assert not res["finest_step_resolved"] and not res["coarse_step_resolved"]
+
+
+def test_budget_of_a_ladder_converged_within_spread_uses_the_step_bound():
+    """Finest level: the bound of its step; a coarser one: 1.25 x its distance from the
+    finest mean plus that bound (coarse_uncertainty about the finest mean)."""
+    import pandas as pd
+
+    from solver.analysis.convergence import budget_table, gci_table
+
+    levels = pd.DataFrame({"case": "A", "dp": LADDER, "realizations": MEASURED["k"],
+                           "max_scour_depth": MEASURED["mean"],
+                           "max_scour_depth_std": MEASURED["std"], "wall_time_s": 1.0})
+    gci = gci_table(levels, formal_order=2.0)
+    assert gci.verdict[0] == "converged within spread"
+    bound = gci.uncertainty_bound[0]
+    budget = budget_table(levels, gci)
+    finest = budget[(budget.dp == LADDER[0]) & (budget.k == 1)].iloc[0]
+    assert finest.discretisation == pytest.approx(bound, rel=1e-12)
+    coarse = budget[(budget.dp == LADDER[2]) & (budget.k == 1)].iloc[0]
+    assert coarse.discretisation == pytest.approx(
+        1.25 * (MEASURED["mean"][2] - MEASURED["mean"][0]) + bound, rel=1e-12)
 
 
 def test_ladder_summary_is_the_ensemble_of_each_level():

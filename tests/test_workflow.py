@@ -225,6 +225,13 @@ def test_convergence_target_on_a_tiny_ladder(finished):
         expected = {"monotone", "divergent"}  # divergent: no positive order solves it
     assert gci.kind[0] in expected
     assert np.isfinite(gci.uncertainty[0]) == (gci.kind[0] != "divergent")
+    # the verdict is the means' kind only where the realizations resolve both steps
+    assert gci.finest_step[0] == pytest.approx(f[1] - f[0], rel=1e-12)
+    fine, coarse = gci.finest_step_resolved[0], gci.coarse_step_resolved[0]
+    assert gci.verdict[0] == {(True, True): gci.kind[0],
+                              (False, True): "converged within spread",
+                              (True, False): "not converged",
+                              (False, False): "not resolved"}[(fine, coarse)]
     # the GCI's sampling interval from the levels' spread (K = 2 a level here)
     assert 0.0 <= gci.monotone_fraction[0] <= 1.0
     assert gci.uncertainty_ci_low[0] <= gci.uncertainty_ci_high[0]

@@ -16,7 +16,7 @@ import pandas as pd
 import xarray as xr
 
 from ..output import run_parameters
-from .ensemble import t_half, welch_interval
+from .ensemble import t_half, welch_interval, welch_interval_of_moments
 
 
 def apron_end(run) -> float:
@@ -193,6 +193,61 @@ def gci_sampling_interval(h, mean, std, realizations, formal_order=None, confide
             "monotone_fraction": monotone / draws}
 
 
+# the safety factor of a GCI whose order the levels do not show (Roache's 3)
+UNCONFIRMED_SAFETY = 3.0
+
+
+def ladder_steps(h, mean, std, realizations, formal_order=None, confidence=0.95):
+    """Which of the three finest levels' two steps the realizations resolve, and what the
+    ladder then says.
+
+    Each step (coarser mean minus finer: e21 between the two finest levels, e32 above)
+    gets its Welch interval from the two levels' means, spreads and sizes; it is resolved
+    where the interval excludes zero. The `verdict` is the means' kind (observed_order)
+    only where both steps are resolved; 'converged within spread' where the finest step
+    is not and the coarser one is (the two finest levels agree, the coarsest does not);
+    'not converged' where only the finest step is resolved (S still changes at the finest
+    level, and no order can be observed); 'not resolved' where neither is, or a level has
+    no spread (K = 1). Calling a ladder oscillatory or monotone on a step inside the
+    spread would rank noise.
+
+    `uncertainty_bound`: for 'converged within spread', the GCI of the largest finest
+    step the interval allows, at the formal order (the levels show none) with the safety
+    factor 3, Fs max(|lo|, |hi|) / (r21^p - 1); for a resolved monotone ladder its GCI;
+    NaN otherwise."""
+    order = np.argsort(h)[:3]
+    h = np.asarray(h, dtype=float)[order]
+    f = np.asarray(mean, dtype=float)[order]
+    s = np.asarray(std, dtype=float)[order]
+    k = np.asarray(realizations, dtype=float)[order]
+    e21 = welch_interval_of_moments(f[1], s[1], k[1], f[0], s[0], k[0], confidence)
+    e32 = welch_interval_of_moments(f[2], s[2], k[2], f[1], s[1], k[1], confidence)
+
+    def resolved(step):
+        return bool(step[1] > 0.0 or step[2] < 0.0)  # False for NaN ends
+
+    res = observed_order(h, f, formal_order)
+    fine, coarse = resolved(e21), resolved(e32)
+    bound = math.nan
+    if fine and coarse:
+        verdict = res["kind"]
+        if verdict == "monotone":
+            bound = res["uncertainty"]
+    elif coarse:
+        verdict = "converged within spread"
+        if formal_order is not None:
+            largest = max(abs(e21[1]), abs(e21[2]))
+            bound = UNCONFIRMED_SAFETY * largest / ((h[1] / h[0]) ** formal_order - 1.0)
+    elif fine:
+        verdict = "not converged"  # the finest step is real; no order to bound it by
+    else:
+        verdict = "not resolved"
+    return {"finest_step": e21[0], "finest_step_low": e21[1], "finest_step_high": e21[2],
+            "finest_step_resolved": fine, "coarse_step": e32[0], "coarse_step_low": e32[1],
+            "coarse_step_high": e32[2], "coarse_step_resolved": coarse,
+            "verdict": verdict, "uncertainty_bound": bound}
+
+
 def gci_table(table, formal_order=None, confidence=0.95):
     """Observed order and GCI of the (ensemble-mean) max scour depth per case from the
     three finest levels, with the ensemble spread and sampling uncertainty of the finest
@@ -204,6 +259,11 @@ def gci_table(table, formal_order=None, confidence=0.95):
             continue
         res = observed_order(group.dp.values, group.max_scour_depth.values, formal_order)
         spread = gci_sampling_interval(
+            group.dp.values, group.max_scour_depth.values,
+            group.get("max_scour_depth_std", pd.Series(np.nan, index=group.index)).values,
+            group.get("realizations", pd.Series(1, index=group.index)).values,
+            formal_order, confidence)
+        steps = ladder_steps(
             group.dp.values, group.max_scour_depth.values,
             group.get("max_scour_depth_std", pd.Series(np.nan, index=group.index)).values,
             group.get("realizations", pd.Series(1, index=group.index)).values,
@@ -224,7 +284,7 @@ def gci_table(table, formal_order=None, confidence=0.95):
                      "order_ci_high": spread["order_ci"][1],
                      "uncertainty_ci_low": spread["uncertainty_ci"][0],
                      "uncertainty_ci_high": spread["uncertainty_ci"][1],
-                     "monotone_fraction": spread["monotone_fraction"]})
+                     "monotone_fraction": spread["monotone_fraction"], **steps})
     return pd.DataFrame(rows)
 
 
@@ -233,14 +293,25 @@ def discretisation_error(summary, gci):
     Where the ladder has an observed order: the GCI at the finest level, and at a coarser
     one coarse_uncertainty (1.25 x its distance from the extrapolated value plus the
     finest level's GCI), so that the estimate never favours a coarser level for the
-    safety factor the finest one carries. Else the distance from the finest level's mean
-    (the finest level's own error is then unknown: NaN)."""
+    safety factor the finest one carries. Where the two finest levels agree within their
+    spread (ladder_steps: 'converged within spread'): the bound of their step at the
+    finest level, and coarse_uncertainty about the finest mean at a coarser one. Else the
+    distance from the finest level's mean (the finest level's own error is then unknown:
+    NaN)."""
     out = []
     for _, row in summary.iterrows():
         g = gci[gci.case == row.case]
         ext = float(g.extrapolated.iloc[0]) if len(g) else np.nan
         finest = summary[summary.case == row.case].dp.min()
-        if np.isfinite(ext) and g.kind.iloc[0] in ("monotone", "converged"):
+        if len(g) and g.verdict.iloc[0] == "converged within spread":
+            # the two finest levels agree: the bound of their step is the finest level's
+            # error, and a coarser level is judged against the finest mean
+            fine = float(g.uncertainty_bound.iloc[0])
+            ref = float(summary[(summary.case == row.case)
+                                & (summary.dp == finest)].max_scour_depth.iloc[0])
+            err = fine if row.dp == finest else coarse_uncertainty(row.max_scour_depth,
+                                                                     ref, fine)
+        elif np.isfinite(ext) and g.kind.iloc[0] in ("monotone", "converged"):
             fine = float(g.uncertainty.iloc[0])
             err = fine if row.dp == finest else coarse_uncertainty(row.max_scour_depth,
                                                                      ext, fine)

@@ -118,16 +118,25 @@ def indistinguishable(samples, best, confidence=0.95, margin=0.0):
 def welch_interval(a, b, confidence=0.95):
     """mean(a) - mean(b) and its Welch t-interval (NaN ends where either sample has
     fewer than two values)."""
-    d = float(np.mean(a) - np.mean(b))
-    if a.size < 2 or b.size < 2:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return welch_interval_of_moments(
+        np.mean(a), np.std(a, ddof=1) if a.size > 1 else np.nan, a.size,
+        np.mean(b), np.std(b, ddof=1) if b.size > 1 else np.nan, b.size, confidence)
+
+
+def welch_interval_of_moments(mean_a, std_a, n_a, mean_b, std_b, n_b, confidence=0.95):
+    """welch_interval from each sample's mean, standard deviation (ddof 1) and size, for
+    tables that keep only those (the resolution ladder's levels)."""
+    d = float(mean_a - mean_b)
+    if n_a < 2 or n_b < 2 or not (np.isfinite(std_a) and np.isfinite(std_b)):
         return d, np.nan, np.nan
-    va, vb = np.var(a, ddof=1) / a.size, np.var(b, ddof=1) / b.size
+    va, vb = std_a**2 / n_a, std_b**2 / n_b
     se = np.sqrt(va + vb)
     if se == 0:
         return d, d, d
-    dof = (va + vb) ** 2 / (va**2 / (a.size - 1) + vb**2 / (b.size - 1))
+    dof = (va + vb) ** 2 / (va**2 / (n_a - 1) + vb**2 / (n_b - 1))
     half = stats.t.ppf(0.5 + 0.5 * confidence, dof) * se
-    return d, d - half, d + half
+    return d, float(d - half), float(d + half)
 
 
 def t_half(v, confidence=0.95):
