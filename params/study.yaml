@@ -3,7 +3,11 @@
 # override the resolution and times (default: this file; paper: dp = 0.005; test: tiny).
 scene: study_case
 grid: params/study_grid.tsv          # apron length x barrier height, integer millimetres
-dp: 0.0125                           # m; the smallest barrier (25 mm) is two particles tall
+# m; 25 mm / 3 to the float's precision, so that the grid's faces lie on the lattice:
+# the smallest barrier is three particles tall, and the resolution ladder (README)
+# agrees with its finest level within the spread from here on (0.0125, a third of
+# the cost, reads S up to ~6 mm deeper with up to 3 x the spread)
+dp: 0.008333333333333333
 t_end: 2.0                           # s of physical time (docs/study.md)
 output_interval: 0.05                # s
 analysis_window: [0.0, 2.0]          # s; the max scour depth is the maximum over it

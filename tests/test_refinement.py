@@ -24,7 +24,7 @@ def test_names_round_trip_with_decimal_millimetres():
     assert case_lengths_mm("L625_H37p5") == (625.0, 37.5)
 
 
-def test_refinement_at_the_default_dp():
+def test_refinement_on_the_12_5_mm_lattice():
     """Best at L = 0.5 m, H = 25 mm, next best L = 0.25 m: the added apron length is
     375 mm (on the 12.5 mm lattice), the added height 37.5 mm (3 dp); 12.5 mm is one
     particle and is left out; nothing of the grid is repeated."""
@@ -38,11 +38,11 @@ def test_refinement_at_the_default_dp():
 
 
 @pytest.mark.parametrize("dp, heights", [(0.00625, {12.5, 37.5}), (0.005, set()),
-                                         (0.0125, {37.5})])
+                                         (0.0125, {37.5}), (0.025 / 3, set())])
 def test_refinement_keeps_only_what_the_lattice_holds(dp, heights):
     """12.5 and 37.5 mm are 2 and 6 particles at dp = 6.25 mm, 2.5 and 7.5 at 5 mm (off
-    the lattice), 1 and 3 at 12.5 mm (one particle is too few): no height is added that
-    the geometry would round or refuse."""
+    the lattice), 1 and 3 at 12.5 mm (one particle is too few), 1.5 and 4.5 at the default
+    25 / 3 mm (off): no height is added that the geometry would round or refuse."""
     added = refinement_cases(table((750.0, 0.0)), GRID, dp)
     assert {H for _, H in added} - {0.0, 25.0, 50.0} == heights
     assert {L for L, _ in added} <= {500.0, 625.0, 750.0}

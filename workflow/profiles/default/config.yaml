@@ -1,4 +1,4 @@
-# Used automatically by `snakemake --cores 2`: params/study.yaml as it is (dp = 0.0125),
+# Used automatically by `snakemake --cores 2`: params/study.yaml as it is (dp = 25 mm / 3),
 # two single-threaded cases at a time on a 2-core machine.
 cores: 2
 rerun-triggers: [mtime, params, input, code]
