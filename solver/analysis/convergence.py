@@ -258,16 +258,11 @@ def gci_table(table, formal_order=None, confidence=0.95):
         if len(group) < 3:
             continue
         res = observed_order(group.dp.values, group.max_scour_depth.values, formal_order)
-        spread = gci_sampling_interval(
-            group.dp.values, group.max_scour_depth.values,
-            group.get("max_scour_depth_std", pd.Series(np.nan, index=group.index)).values,
-            group.get("realizations", pd.Series(1, index=group.index)).values,
-            formal_order, confidence)
-        steps = ladder_steps(
-            group.dp.values, group.max_scour_depth.values,
-            group.get("max_scour_depth_std", pd.Series(np.nan, index=group.index)).values,
-            group.get("realizations", pd.Series(1, index=group.index)).values,
-            formal_order, confidence)
+        levels = (group.dp.values, group.max_scour_depth.values,
+                  group.get("max_scour_depth_std", pd.Series(np.nan, index=group.index)).values,
+                  group.get("realizations", pd.Series(1, index=group.index)).values)
+        spread = gci_sampling_interval(*levels, formal_order, confidence)
+        steps = ladder_steps(*levels, formal_order, confidence)
         f1, f2, f3 = res["f"]
         finest = group.loc[group.dp.idxmin()]
         rows.append({"case": case, **{k: float(group[k].iloc[0]) for k in
