@@ -212,6 +212,7 @@ def test_welch_interval_of_moments_is_scipy_s_welch_interval_of_the_samples():
     a, b = _samples(0.0268, 0.0018, 6), _samples(0.0263, 0.0020, 12)
     ci = stats.ttest_ind(a, b, equal_var=False).confidence_interval(0.95)
     d, lo, hi = welch_interval_of_moments(0.0268, 0.0018, 6, 0.0263, 0.0020, 12)
+    # the same formula evaluated in another order: only rounding (t quantiles to ~1e-12)
     assert d == pytest.approx(0.0005, rel=1e-12)
     assert (lo, hi) == pytest.approx((ci.low, ci.high), rel=1e-9)
 
@@ -237,6 +238,7 @@ def test_two_finest_levels_within_their_spread_read_as_converged_not_oscillatory
                          equal_var=False).confidence_interval(0.95)
     r21 = LADDER[1] / LADDER[0]
     expected = 3.0 * max(abs(ci.low), abs(ci.high)) / (r21**2 - 1.0)
+    # scipy's interval against the one from moments: equal up to rounding
     assert res["uncertainty_bound"] == pytest.approx(expected, rel=1e-9)
 
 
