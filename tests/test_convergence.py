@@ -17,6 +17,7 @@ from solver.analysis.convergence import (
     observed_order,
     spread_uncertainty,
 )
+from solver.analysis.ensemble import welch_interval_of_moments
 
 
 @pytest.mark.parametrize("p_true", [1.0, 2.0, 1.5])
@@ -207,8 +208,6 @@ def test_welch_interval_of_moments_is_scipy_s_welch_interval_of_the_samples():
     must be the one scipy's Welch test gives on the samples themselves."""
     from scipy import stats
 
-    from solver.analysis.ensemble import welch_interval_of_moments
-
     a, b = _samples(0.0268, 0.0018, 6), _samples(0.0263, 0.0020, 12)
     ci = stats.ttest_ind(a, b, equal_var=False).confidence_interval(0.95)
     d, lo, hi = welch_interval_of_moments(0.0268, 0.0018, 6, 0.0263, 0.0020, 12)
@@ -234,6 +233,7 @@ def test_two_finest_levels_within_their_spread_read_as_converged_not_oscillatory
     assert observed_order(LADDER, MEASURED["mean"], 2.0)["kind"] == "oscillatory"
     assert res["verdict"] == "converged within spread"
     assert not res["finest_step_resolved"] and res["coarse_step_resolved"]
+    assert res["converged_from_dp"] == LADDER[1]  # the middle level agrees, the top not
     ci = stats.ttest_ind(_samples(0.026348, 0.00204, 12), _samples(0.026755, 0.00182, 6),
                          equal_var=False).confidence_interval(0.95)
     r21 = LADDER[1] / LADDER[0]
@@ -266,6 +266,29 @@ def test_a_resolved_finest_step_above_an_unresolved_one_is_not_converged():
                        [6, 6, 6], 2.0)
     assert res["finest_step_resolved"] and not res["coarse_step_resolved"]
     assert res["verdict"] == "not converged" and math.isnan(res["uncertainty_bound"])
+
+
+def test_three_finest_levels_within_their_spread_converge_from_the_third():
+    """A fourth, coarser level whose step is resolved (the no-barrier ladder's 12.5 mm
+    level, 6.2 mm above the finer ones) over three finer levels that agree within their
+    spread: converged from the third finest level on, and the bound is still that of the
+    finest step. With one run at the finest level that step has no interval: nothing can
+    be bounded, so 'not resolved', whatever the coarser steps show."""
+    h = np.array([0.0025, 0.005, 0.008333, 0.0125])
+    mean = [0.0266, 0.026755, 0.026348, 0.032565]
+    std = [0.0018, 0.00182, 0.00204, 0.00598]
+    res = ladder_steps(h, mean, std, [6, 6, 12, 12], 2.0)
+    assert not res["finest_step_resolved"] and not res["coarse_step_resolved"]
+    assert res["verdict"] == "converged within spread"
+    assert res["converged_from_dp"] == h[2]
+    d, lo, hi = welch_interval_of_moments(mean[1], std[1], 6, mean[0], std[0], 6)
+    assert res["uncertainty_bound"] == pytest.approx(
+        3.0 * max(abs(lo), abs(hi)) / ((h[1] / h[0]) ** 2 - 1.0), rel=1e-12)
+    res = ladder_steps(h, mean, [np.nan] + std[1:], [1, 6, 12, 12], 2.0)
+    assert res["verdict"] == "not resolved" and math.isnan(res["uncertainty_bound"])
+    # the same with only three levels: the coarse step resolved is not enough either
+    res = ladder_steps(h[1:], mean[1:], [np.nan] + std[2:], [1, 12, 12], 2.0)
+    assert res["verdict"] == "not resolved" and math.isnan(res["converged_from_dp"])
 
 
 @pytest.mark.parametrize("std, k", [([0.006] * 3, [6, 6, 6]), ([np.nan] * 3, [1, 1, 1])])

@@ -232,6 +232,10 @@ def test_convergence_target_on_a_tiny_ladder(finished):
                               (False, True): "converged within spread",
                               (True, False): "not converged",
                               (False, False): "not resolved"}[(fine, coarse)]
+    # three levels: a range that agrees within its spread can only start at the middle
+    assert (gci.converged_from_dp[0] == levels.dp.iloc[1]
+            if gci.verdict[0] == "converged within spread"
+            else np.isnan(gci.converged_from_dp[0]))
     # the GCI's sampling interval from the levels' spread (K = 2 a level here)
     assert 0.0 <= gci.monotone_fraction[0] <= 1.0
     assert gci.uncertainty_ci_low[0] <= gci.uncertainty_ci_high[0]

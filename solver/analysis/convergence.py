@@ -198,61 +198,70 @@ UNCONFIRMED_SAFETY = 3.0
 
 
 def ladder_steps(h, mean, std, realizations, formal_order=None, confidence=0.95):
-    """Which of the three finest levels' two steps the realizations resolve, and what the
+    """Which steps between a ladder's levels the realizations resolve, and what the
     ladder then says.
 
-    Each step (coarser mean minus finer: e21 between the two finest levels, e32 above)
-    gets its Welch interval from the two levels' means, spreads and sizes; it is resolved
-    where the interval excludes zero. The `verdict` is the means' kind (observed_order)
-    only where both steps are resolved; 'converged within spread' where the finest step
-    is not and the coarser one is (the two finest levels agree, the coarsest does not);
-    'not converged' where only the finest step is resolved (S still changes at the finest
-    level, and no order can be observed); 'not resolved' where neither is, or a level has
-    no spread (K = 1). Calling a ladder oscillatory or monotone on a step inside the
+    Each step (coarser mean minus finer: e21 between the two finest levels, e32 above,
+    and so on up the ladder) gets its Welch interval from the two levels' means, spreads
+    and sizes; it is resolved where the interval excludes zero. The `verdict` is the
+    means' kind (observed_order) only where both steps of the three finest levels are
+    resolved; 'converged within spread' where the finest step is not and a step above it
+    is (the finest levels agree, a coarser one does not: `converged_from_dp` is the
+    coarsest level of the agreeing range); 'not converged' where only the finest step is
+    resolved (S still changes at the finest level, and no order can be observed); 'not
+    resolved' where no step is, or the finest step has no interval (K = 1 at either of
+    the two finest levels). Calling a ladder oscillatory or monotone on a step inside the
     spread would rank noise.
 
     `uncertainty_bound`: for 'converged within spread', the GCI of the largest finest
     step the interval allows, at the formal order (the levels show none) with the safety
     factor 3, Fs max(|lo|, |hi|) / (r21^p - 1); for a resolved monotone ladder its GCI;
     NaN otherwise."""
-    order = np.argsort(h)[:3]
+    order = np.argsort(h)
     h = np.asarray(h, dtype=float)[order]
     f = np.asarray(mean, dtype=float)[order]
     s = np.asarray(std, dtype=float)[order]
     k = np.asarray(realizations, dtype=float)[order]
-    e21 = welch_interval_of_moments(f[1], s[1], k[1], f[0], s[0], k[0], confidence)
-    e32 = welch_interval_of_moments(f[2], s[2], k[2], f[1], s[1], k[1], confidence)
+    # steps[i]: level i+1 (coarser) minus level i, with its interval
+    steps = [welch_interval_of_moments(f[i + 1], s[i + 1], k[i + 1], f[i], s[i], k[i],
+                                       confidence) for i in range(len(h) - 1)]
+    e21, e32 = steps[0], steps[1]
 
     def resolved(step):
         return bool(step[1] > 0.0 or step[2] < 0.0)  # False for NaN ends
 
-    res = observed_order(h, f, formal_order)
+    res = observed_order(h[:3], f[:3], formal_order)
     fine, coarse = resolved(e21), resolved(e32)
-    bound = math.nan
+    # the finest step above the two finest levels that the realizations resolve
+    first_above = next((i for i in range(1, len(steps)) if resolved(steps[i])), None)
+    bound, converged_from = math.nan, math.nan
     if fine and coarse:
         verdict = res["kind"]
         if verdict == "monotone":
             bound = res["uncertainty"]
-    elif coarse:
+    elif fine:
+        verdict = "not converged"  # the finest step is real; no order to bound it by
+    elif first_above is not None and np.all(np.isfinite(e21)):
         verdict = "converged within spread"
+        converged_from = h[first_above]
         if formal_order is not None:
             largest = max(abs(e21[1]), abs(e21[2]))
             bound = UNCONFIRMED_SAFETY * largest / ((h[1] / h[0]) ** formal_order - 1.0)
-    elif fine:
-        verdict = "not converged"  # the finest step is real; no order to bound it by
     else:
         verdict = "not resolved"
     return {"finest_step": e21[0], "finest_step_low": e21[1], "finest_step_high": e21[2],
             "finest_step_resolved": fine, "coarse_step": e32[0], "coarse_step_low": e32[1],
             "coarse_step_high": e32[2], "coarse_step_resolved": coarse,
-            "verdict": verdict, "uncertainty_bound": bound}
+            "verdict": verdict, "converged_from_dp": converged_from,
+            "uncertainty_bound": bound}
 
 
 def gci_table(table, formal_order=None, confidence=0.95):
     """Observed order and GCI of the (ensemble-mean) max scour depth per case from the
     three finest levels, with the ensemble spread and sampling uncertainty of the finest
     level beside it where the table has them (ladder_summary), and the sampling interval
-    of the order and the GCI (gci_sampling_interval) where it has every level's spread."""
+    of the order and the GCI (gci_sampling_interval) where it has every level's spread,
+and the steps between all its levels with the verdict they allow (ladder_steps)."""
     rows = []
     for case, group in table.groupby("case"):
         if len(group) < 3:
