@@ -402,3 +402,100 @@ def test_knob_summary_judges_each_setting_against_the_most_conservative():
     assert cs.loc[10, "difference_from_reference"] == pytest.approx(0.02, abs=0.003)
     wide = knob_summary(pd.DataFrame(rows), {"cfl": 0.3, "coefsound": 20}, margin=0.05)
     assert set(wide.verdict) == {"reference", "not resolved"}
+
+
+def test_welch_interval_of_four_equal_samples_has_their_pooled_degrees_of_freedom():
+    """Four samples of one size n and spread s, weights (1, -1, -1, 1): standard error
+    2 s / sqrt(n), and Welch-Satterthwaite gives the pooled 4 (n - 1) degrees of freedom
+    exactly when the variances are equal."""
+    from scipy import stats
+
+    from solver.analysis.ensemble import welch_interval_of_combination
+
+    n, s = 6, 0.002
+    d, lo, hi = welch_interval_of_combination([1, -1, -1, 1], [0.03, 0.02, 0.025, 0.018],
+                                              [s] * 4, [n] * 4)
+    assert d == pytest.approx(0.003, rel=1e-12)
+    half = stats.t.ppf(0.975, 4 * (n - 1)) * 2.0 * s / math.sqrt(n)
+    assert (lo, hi) == pytest.approx((d - half, d + half), rel=1e-12)
+    # one sample of one run: no interval
+    assert np.isnan(welch_interval_of_combination([1, -1], [0.0, 0.0], [s, np.nan],
+                                                  [n, 1])[1])
+
+
+def _two_case_levels(none, barrier, std, k=6):
+    """A ladder summary of a no-barrier and a 25 mm barrier case at L = 0.5 m; std and k
+    one value for every level, or (no barrier, barrier) pairs of per-level lists."""
+    import pandas as pd
+
+    if np.isscalar(std):
+        std = ([std] * 3, [std] * 3)
+    if np.isscalar(k):
+        k = ([k] * 3, [k] * 3)
+    rows = []
+    for i, (case, height, means) in enumerate((("L500_H0", 0.0, none),
+                                               ("L500_H25", 0.025, barrier))):
+        for dp, m, sd, n in zip(LADDER, means, std[i], k[i], strict=True):
+            rows.append({"case": case, "dp": dp, "realizations": n, "apron_length": 0.5,
+                         "barrier_height": height, "max_scour_depth": m,
+                         "max_scour_depth_std": sd})
+    return pd.DataFrame(rows)
+
+
+def test_effect_ladder_of_a_converging_difference():
+    """S of both cases second-order in dp, the difference between them too (its own
+    second-order series, -7 mm + 20 dp^2), with spreads far below its steps: the effect's
+    ladder is monotone, its bound is the GCI of the difference's series, and the 7 mm
+    effect lies beyond that bound and has one sign at every level."""
+    from solver.analysis.convergence import effect_table
+
+    none = 0.026 + 200.0 * LADDER**2
+    barrier = none - 0.007 + 20.0 * LADDER**2
+    effect = effect_table(_two_case_levels(none, barrier, 1e-6), formal_order=2.0)
+    row = effect.iloc[0]
+    assert (row.case, row.reference) == ("L500_H25", "L500_H0")
+    assert row.effect_finest == pytest.approx(-0.007 + 20.0 * LADDER[0] ** 2, rel=1e-9)
+    assert row.verdict == "monotone" and row.finest_step_resolved
+    expected = observed_order(LADDER, barrier - none, 2.0)["uncertainty"]
+    assert row.uncertainty_bound == pytest.approx(expected, rel=1e-9)
+    assert row.same_sign_every_level and row.beyond_bound
+
+
+def test_effect_ladder_the_spread_hides_and_one_that_changes_sign():
+    """The measured ladder (5 / 8.33 / 12.5 mm, K = 6 / 12 / 12): the effect reads
+    -7.0 / -7.8 / -11.8 mm. Its finest step (0.8 mm) is inside its interval, and so is
+    the coarse one (4.0 mm, -8.3 to +0.3 mm: the 12.5 mm level's spreads of 6.0 and
+    3.1 mm), so there is no bound; but the effect is resolved, negative, at every level.
+    With the 12.5 mm spreads at 2 mm the coarse step is resolved (standard error 1.2 mm),
+    and the effect converges within its spread from 8.33 mm on. An effect of -3 / +3 /
+    -3 mm is resolved at every level, with no one sign."""
+    from solver.analysis.convergence import effect_table
+
+    none = np.array([0.026755, 0.026348, 0.032565])
+    barrier = np.array([0.019726, 0.018573, 0.020778])
+    std = ([0.00182, 0.00203, 0.00598], [0.00197, 0.00175, 0.00307])
+    k = ([6, 12, 12], [6, 12, 12])
+    row = effect_table(_two_case_levels(none, barrier, std, k), 2.0).iloc[0]
+    # the coarser level's effect minus the finer one's, as for S
+    assert row.coarse_step == pytest.approx((barrier[2] - none[2]) - (barrier[1] - none[1]),
+                                            rel=1e-12)
+    assert not row.finest_step_resolved and not row.coarse_step_resolved
+    assert row.verdict == "not resolved" and math.isnan(row.uncertainty_bound)
+    assert row.effect_finest_resolved and row.same_sign_every_level
+    assert not row.beyond_bound  # no bound to be beyond
+    tight = ([0.00182, 0.00203, 0.002], [0.00197, 0.00175, 0.002])
+    row = effect_table(_two_case_levels(none, barrier, tight, k), 2.0).iloc[0]
+    assert row.coarse_step_resolved and row.verdict == "converged within spread"
+    assert row.converged_from_dp == LADDER[1] and np.isfinite(row.uncertainty_bound)
+    flip = none + np.array([-0.003, 0.003, -0.003])
+    row = effect_table(_two_case_levels(none, flip, 0.0005, k=12), 2.0).iloc[0]
+    assert row.effect_finest_resolved and not row.same_sign_every_level
+
+
+def test_effect_ladder_needs_a_case_without_barrier():
+    """Only barrier cases: no reference, no rows, and the table keeps its columns."""
+    from solver.analysis.convergence import effect_table
+
+    levels = _two_case_levels([0.03] * 3, [0.02] * 3, 0.002)
+    effect = effect_table(levels[levels.barrier_height > 0], 2.0)
+    assert effect.empty and "uncertainty_bound" in effect.columns

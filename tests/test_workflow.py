@@ -236,6 +236,9 @@ def test_convergence_target_on_a_tiny_ladder(finished):
     assert (gci.converged_from_dp[0] == levels.dp.iloc[1]
             if gci.verdict[0] == "converged within spread"
             else np.isnan(gci.converged_from_dp[0]))
+    # the barrier's effect ladder needs a barrier case beside the one without: none here
+    effect = pd.read_csv(res / "convergence_effect.csv")
+    assert effect.empty and {"verdict", "same_sign_every_level"} <= set(effect.columns)
     # the GCI's sampling interval from the levels' spread (K = 2 a level here)
     assert 0.0 <= gci.monotone_fraction[0] <= 1.0
     assert gci.uncertainty_ci_low[0] <= gci.uncertainty_ci_high[0]

@@ -16,7 +16,12 @@ import pandas as pd
 import xarray as xr
 
 from ..output import run_parameters
-from .ensemble import t_half, welch_interval, welch_interval_of_moments
+from .ensemble import (
+    t_half,
+    welch_interval,
+    welch_interval_of_combination,
+    welch_interval_of_moments,
+)
 
 
 def apron_end(run) -> float:
@@ -225,6 +230,12 @@ def ladder_steps(h, mean, std, realizations, formal_order=None, confidence=0.95)
     # steps[i]: level i+1 (coarser) minus level i, with its interval
     steps = [welch_interval_of_moments(f[i + 1], s[i + 1], k[i + 1], f[i], s[i], k[i],
                                        confidence) for i in range(len(h) - 1)]
+    return _verdict_of_steps(h, f, steps, formal_order)
+
+
+def _verdict_of_steps(h, f, steps, formal_order):
+    """ladder_steps' verdict from the levels (h ascending), their estimates f and the
+    intervals of the steps between them (steps[i]: level i+1 minus level i)."""
     e21, e32 = steps[0], steps[1]
 
     def resolved(step):
@@ -254,6 +265,66 @@ def ladder_steps(h, mean, std, realizations, formal_order=None, confidence=0.95)
             "coarse_step_high": e32[2], "coarse_step_resolved": coarse,
             "verdict": verdict, "converged_from_dp": converged_from,
             "uncertainty_bound": bound}
+
+
+def effect_table(summary, formal_order=None, confidence=0.95):
+    """The resolution ladder of each barrier's effect: per apron length with a case
+    without a barrier, the difference S(barrier) - S(none) at every level both cases
+    share (three or more), with its Welch interval, and the steps of that difference
+    between levels judged as ladder_steps judges S (the change of a difference between
+    two levels is a combination of four independent ensembles:
+    welch_interval_of_combination). Whether a ranking of the two cases survives the
+    resolution: `same_sign_every_level`, the effect's interval excludes zero, with one
+    sign, at every level the two cases share; `beyond_bound`, its interval at the finest
+    level excludes zero and its end nearest zero is farther from zero than the effect's
+    own `uncertainty_bound` (False where the ladder gives no bound)."""
+    columns = ["case", "reference", "apron_length", "barrier_height", "finest_dp",
+               "effect_finest", "effect_finest_low", "effect_finest_high",
+               "effect_finest_resolved", "same_sign_every_level", "beyond_bound",
+               "finest_step",
+               "finest_step_low", "finest_step_high", "finest_step_resolved",
+               "coarse_step", "coarse_step_low", "coarse_step_high",
+               "coarse_step_resolved", "verdict", "converged_from_dp", "uncertainty_bound"]
+    rows = []
+    if not {"apron_length", "barrier_height"} <= set(summary.columns):
+        return pd.DataFrame(rows, columns=columns)
+    for length, group in summary.groupby("apron_length"):
+        none = group[group.barrier_height == 0.0].set_index("dp")
+        for case, barrier in group[group.barrier_height > 0.0].groupby("case"):
+            b = barrier.set_index("dp")
+            dps = np.sort(np.intersect1d(b.index.values, none.index.values))
+            if dps.size < 3 or none.case.nunique() != 1:
+                continue
+            stats_of = [(b.loc[d], none.loc[d]) for d in dps]
+            effects = [welch_interval_of_moments(
+                x.max_scour_depth, x.max_scour_depth_std, x.realizations,
+                y.max_scour_depth, y.max_scour_depth_std, y.realizations, confidence)
+                for x, y in stats_of]
+            # effect(i + 1) - effect(i) = b(i + 1) - none(i + 1) - b(i) + none(i)
+            steps = []
+            for i in range(dps.size - 1):
+                four = (*stats_of[i + 1], *stats_of[i])
+                steps.append(welch_interval_of_combination(
+                    [1.0, -1.0, -1.0, 1.0], [v.max_scour_depth for v in four],
+                    [v.max_scour_depth_std for v in four],
+                    [v.realizations for v in four], confidence))
+            verdict = _verdict_of_steps(dps, np.array([e[0] for e in effects]), steps,
+                                        formal_order)
+            d, lo, hi = effects[0]
+            resolved = bool(lo > 0.0 or hi < 0.0)
+            signs = {1 if e[1] > 0.0 else -1 if e[2] < 0.0 else 0 for e in effects}
+            nearest = min(abs(lo), abs(hi)) if resolved else math.nan
+            rows.append({"case": case, "reference": none.case.iloc[0],
+                         "apron_length": float(length),
+                         "barrier_height": float(barrier.barrier_height.iloc[0]),
+                         "finest_dp": float(dps[0]), "effect_finest": d,
+                         "effect_finest_low": lo, "effect_finest_high": hi,
+                         "effect_finest_resolved": resolved,
+                         "same_sign_every_level": len(signs) == 1 and 0 not in signs,
+                         "beyond_bound": bool(resolved and nearest
+                                              > verdict["uncertainty_bound"]),
+                         **verdict})
+    return pd.DataFrame(rows, columns=columns)
 
 
 def gci_table(table, formal_order=None, confidence=0.95):

@@ -127,14 +127,25 @@ def welch_interval(a, b, confidence=0.95):
 def welch_interval_of_moments(mean_a, std_a, n_a, mean_b, std_b, n_b, confidence=0.95):
     """welch_interval from each sample's mean, standard deviation (ddof 1) and size, for
     tables that keep only those (the resolution ladder's levels)."""
-    d = float(mean_a - mean_b)
-    if n_a < 2 or n_b < 2 or not (np.isfinite(std_a) and np.isfinite(std_b)):
+    return welch_interval_of_combination([1.0, -1.0], [mean_a, mean_b], [std_a, std_b],
+                                         [n_a, n_b], confidence)
+
+
+def welch_interval_of_combination(weights, means, stds, sizes, confidence=0.95):
+    """sum(w_i mean_i) over independent samples and its t-interval, with the standard
+    error sqrt(sum w_i^2 s_i^2 / n_i) and the Welch-Satterthwaite degrees of freedom
+    (Satterthwaite 1946): for two samples and weights (1, -1) Welch's interval; for four,
+    the change of a difference between two levels of a ladder. NaN ends where a sample
+    has fewer than two values or no finite spread."""
+    w, m, s, n = (np.asarray(v, dtype=float) for v in (weights, means, stds, sizes))
+    d = float(np.sum(w * m))
+    if np.any(n < 2) or not np.all(np.isfinite(s)):
         return d, np.nan, np.nan
-    va, vb = std_a**2 / n_a, std_b**2 / n_b
-    se = np.sqrt(va + vb)
+    v = w**2 * s**2 / n
+    se = np.sqrt(v.sum())
     if se == 0:
         return d, d, d
-    dof = (va + vb) ** 2 / (va**2 / (n_a - 1) + vb**2 / (n_b - 1))
+    dof = v.sum() ** 2 / np.sum(v**2 / (n - 1))
     half = stats.t.ppf(0.5 + 0.5 * confidence, dof) * se
     return d, float(d - half), float(d + half)
 

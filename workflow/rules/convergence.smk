@@ -66,6 +66,7 @@ rule convergence_tables:
         levels="results/convergence_levels.csv",
         gci="results/convergence_gci.csv",
         budget="results/convergence_budget.csv",
+        effect="results/convergence_effect.csv",
         figure=report("results/figures/convergence_cost_vs_error.png",
                       caption="../report/convergence.rst", category="Speed and accuracy"),
     params:

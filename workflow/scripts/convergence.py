@@ -8,6 +8,7 @@ import xarray as xr  # noqa: E402
 
 from solver.analysis.convergence import (  # noqa: E402
     budget_table,
+    effect_table,
     gci_table,
     ladder_summary,
     ladder_table,
@@ -26,6 +27,8 @@ gci = gci_table(levels, sm.params.formal_order)
 gci.to_csv(sm.output.gci, index=False)
 budget = budget_table(levels, gci)
 budget.to_csv(sm.output.budget, index=False)
+effect_table(levels, sm.params.formal_order, sm.params.confidence).to_csv(sm.output.effect,
+                                                                          index=False)
 ds = xr.Dataset.from_dataframe(levels.set_index(["case", "dp"]))
 units = {"particles": "1", "steps": "1", "wall_time_s": "s", "peak_rss_mb": "MB",
          "max_scour_depth": "m", "max_scour_time": "s", "max_scour_x": "m",
