@@ -415,6 +415,7 @@ def test_welch_interval_of_four_equal_samples_has_their_pooled_degrees_of_freedo
     n, s = 6, 0.002
     d, lo, hi = welch_interval_of_combination([1, -1, -1, 1], [0.03, 0.02, 0.025, 0.018],
                                               [s] * 4, [n] * 4)
+    # the same sums in another order: equal up to rounding
     assert d == pytest.approx(0.003, rel=1e-12)
     half = stats.t.ppf(0.975, 4 * (n - 1)) * 2.0 * s / math.sqrt(n)
     assert (lo, hi) == pytest.approx((d - half, d + half), rel=1e-12)
@@ -454,6 +455,7 @@ def test_effect_ladder_of_a_converging_difference():
     effect = effect_table(_two_case_levels(none, barrier, 1e-6), formal_order=2.0)
     row = effect.iloc[0]
     assert (row.case, row.reference) == ("L500_H25", "L500_H0")
+    # rel 1e-9: the difference of two sums of rounded floats, 1e-16 each of ~0.03
     assert row.effect_finest == pytest.approx(-0.007 + 20.0 * LADDER[0] ** 2, rel=1e-9)
     assert row.verdict == "monotone" and row.finest_step_resolved
     expected = observed_order(LADDER, barrier - none, 2.0)["uncertainty"]
