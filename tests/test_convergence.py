@@ -459,6 +459,7 @@ def test_effect_ladder_of_a_converging_difference():
     assert row.effect_finest == pytest.approx(-0.007 + 20.0 * LADDER[0] ** 2, rel=1e-9)
     assert row.verdict == "monotone" and row.finest_step_resolved
     expected = observed_order(LADDER, barrier - none, 2.0)["uncertainty"]
+    # the same order solve on means that differ by rounding: rel 1e-9 is rounding-sized
     assert row.uncertainty_bound == pytest.approx(expected, rel=1e-9)
     assert row.same_sign_every_level and row.beyond_bound
 
