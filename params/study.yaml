@@ -65,6 +65,45 @@ closures:
     bedload_layer_twice: [sediment.bedload_layer=0.02]
     shear_height_half: [sediment.shear_height=0.01]
     shear_height_twice: [sediment.shear_height=0.04]
+  # the ledger's measured column (snakemake --cores 2 closure_effects, docs/closures.md):
+  # every variant above and each constant below moved alone to an end of its range, on
+  # these cases ([apron length, barrier height] in mm), against the reference
+  effect_cases: [[500, 25], [500, 0]]
+  effect_variants: null             # what closure_effects measures; null: all below and above
+  one_at_a_time:
+    porosity_low: [sediment.porosity=0.35]
+    porosity_high: [sediment.porosity=0.45]
+    friction_angle_low: [sediment.friction_angle_deg=28]
+    friction_angle_high: [sediment.friction_angle_deg=35]
+    bingham_viscosity_half: [sediment.bingham_viscosity=0.035]
+    bingham_viscosity_twice: [sediment.bingham_viscosity=0.14]
+    critical_shields_low: [sediment.critical_shields=0.03]
+    critical_shields_high: [sediment.critical_shields=0.06]
+    roughness_factor_low: [sediment.roughness_factor=2.0]
+    roughness_factor_high: [sediment.roughness_factor=3.0]
+    shear_cover_low: ["sediment.shear_cover=[0.125, 0.375]"]
+    shear_cover_high: ["sediment.shear_cover=[0.5, 1.0]"]
+    bedload_scope_bed: [sediment.bedload_scope=bed]
+    settling_none: [sediment.settling=none]
+    settling_drag_c1_high: [sediment.settling_drag_c1=24]
+    settling_drag_c2_low: [sediment.settling_drag_c2=0.4]
+    settling_drag_c2_high: [sediment.settling_drag_c2=1.2]
+    hindered_exponent_high: [sediment.hindered_settling_exponent=4.65]
+    unyielded_viscous: [sediment.unyielded=viscous]
+    drucker_prager: [sediment.yield_criterion=drucker_prager]
+    rest_speed_half: [sediment.rest_speed=0.0025]
+    rest_speed_twice: [sediment.rest_speed=0.01]
+    hold_ratio_half: [sediment.hold_ratio=0.125]
+    hold_ratio_twice: [sediment.hold_ratio=0.5]
+    stopping_none: [sediment.stopping=none]
+    surface_smoothing_half: [sediment.surface_smoothing=0.01]
+    surface_smoothing_twice: [sediment.surface_smoothing=0.04]
+    bed_fraction_low: [sediment.bed_fraction=0.4]
+    bed_fraction_high: [sediment.bed_fraction=0.6]
+    suspension_fraction_low: [sediment.suspension_fraction=0.2]
+    suspension_fraction_high: [sediment.suspension_fraction=0.4]
+    released_mu0_half: [sediment.released_mu0_factor=25]
+    released_mu0_twice: [sediment.released_mu0_factor=100]
 convergence:
   cases: [[500, 25], [500, 0]]        # [apron length, barrier height] in mm
   realizations: 3                     # K per level: the ensemble spread beside the GCI

@@ -17,3 +17,7 @@ closures:  # two of the study's closures (the variants repeat params/study.yaml'
   variants:
     reference: []
     wong_parker: [sediment.bedload=wong_parker, sediment.bedload_threshold=law]
+  effect_cases: [[500, 50], [500, 0]]
+  effect_variants: [wong_parker, rest_speed_twice]
+  one_at_a_time:  # one constant moved alone (the study's list is params/study.yaml's)
+    rest_speed_twice: [sediment.rest_speed=0.01]

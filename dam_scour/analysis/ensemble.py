@@ -145,6 +145,25 @@ def equivalent(a, b, margin, confidence=0.95):
     return bool(np.isfinite(lo) and np.isfinite(hi) and -margin < lo and hi < margin)
 
 
+DIFFERENT = "different"
+EQUIVALENT = "equivalent"
+NOT_RESOLVED = "not resolved"
+
+
+def compare(a, b, design_margin, confidence=0.95):
+    """The standing of two ensembles (docs/uncertainty.md): 'different' where the
+    confidence interval of mean(a) - mean(b) excludes zero, 'equivalent' where the
+    two one-sided tests put it inside +-design_margin, else 'not resolved'. A difference
+    may be resolved and smaller than the margin; it is then both, and reported as
+    different (the sign is known)."""
+    _, lo, hi = welch_interval(a, b, confidence)
+    if np.isfinite(lo) and np.isfinite(hi) and (lo > 0.0 or hi < 0.0):
+        return DIFFERENT
+    if equivalent(a, b, design_margin, confidence):
+        return EQUIVALENT
+    return NOT_RESOLVED
+
+
 def welch_interval(a, b, confidence=0.95):
     """mean(a) - mean(b) and its Welch t-interval (NaN ends where either sample has
     fewer than two values)."""

@@ -98,3 +98,33 @@ rule closures:
         "results/closures/optimum.json",
         "results/closures/fig8_scour_vs_barrier_height.png",
         "results/closures/fig9_scour_vs_apron_length.png",
+
+
+rule closure_effects:
+    """The ledger's measured column (docs/closures.md): the one-at-a-time effect of every
+    closure variant and moved constant on the figure of merit of closures.effect_cases,
+    against the reference, with its interval and verdict."""
+    input:
+        runs=[closure_run_file(v, case, r) for v, case, r in effect_runs()],
+    output:
+        effects="results/closures/effects.csv",
+    params:
+        runs=[(v, r, closure_run_sets(v, case, r)) for v, case, r in effect_runs()],
+        settings={v: closure_settings(v) for v in effect_variants()},
+        scene=config["scene"],
+        dp=closure_dp(),
+        t_end=config["t_end"],
+        window=config["analysis_window"],
+        instants=config["instants"],
+        figure_of_merit=config["figure_of_merit"],
+        instant=config["figure_of_merit_instant"],
+        confidence=config["confidence"],
+        design_margin=config["design_margin"],
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/closures/effects.log",
+    benchmark:
+        "results/benchmarks/closures/effects.tsv"
+    script:
+        "../scripts/closure_effects.py"

@@ -330,18 +330,69 @@ def closure_dp():
 
 
 def closure_is_the_study(closure):
-    return not config["closures"]["variants"][closure] and closure_dp() == config["dp"]
+    return not closure_settings(closure) and closure_dp() == config["dp"]
 
 
 def closure_run_files(wildcards):
-    if closure_is_the_study(wildcards.closure):
-        return run_files()
-    return [f"results/closures/{wildcards.closure}/runs/{case}/r{r}/run.nc"
-            for case, r in RUNS]
+    return [closure_run_file(wildcards.closure, case, r) for case, r in RUNS]
+
+
+def one_at_a_time():
+    """closures.one_at_a_time: constants moved alone for the ledger (closure_effects);
+    their names may not repeat a closure's."""
+    moved = config["closures"].get("one_at_a_time") or {}
+    clash = sorted(set(moved) & set(config["closures"]["variants"]))
+    if clash:
+        raise WorkflowError(f"closures.one_at_a_time: {clash} are also closures.variants")
+    return moved
+
+
+ONE_AT_A_TIME = one_at_a_time()
+
+
+def closure_settings(closure):
+    """The --set list of a closure variant or of a one-at-a-time constant."""
+    variants = config["closures"]["variants"]
+    return list(variants[closure] if closure in variants else ONE_AT_A_TIME[closure])
 
 
 def closure_run_sets(closure, case, realization):
-    return run_overrides(case, realization) + list(config["closures"]["variants"][closure])
+    return run_overrides(case, realization) + closure_settings(closure)
+
+
+def effect_cases():
+    """The cases of closures.effect_cases, each a case of the grid."""
+    cases = [case_name(L, H) for L, H in config["closures"].get(
+        "effect_cases", [[500, 25], [500, 0]])]
+    missing = [c for c in cases if c not in CASES]
+    if missing:
+        raise WorkflowError(f"closures.effect_cases: {missing} are not cases of the grid "
+                            f"{config['grid']}")
+    return cases
+
+
+def effect_variants():
+    """The reference closure, then closures.effect_variants (null: every closure variant
+    and one-at-a-time constant)."""
+    known = list(config["closures"]["variants"]) + list(ONE_AT_A_TIME)
+    chosen = config["closures"].get("effect_variants") or known
+    unknown = [v for v in chosen if v not in known]
+    if unknown:
+        raise WorkflowError(f"closures.effect_variants: {unknown} are neither "
+                            "closures.variants nor closures.one_at_a_time")
+    return list(dict.fromkeys([CLOSURES[0], *chosen]))
+
+
+def effect_runs():
+    """(closure, case, realization) of the effect cases' runs under every variant."""
+    return [(v, case, r) for v in effect_variants() for case in effect_cases()
+            for r in REALIZATIONS]
+
+
+def closure_run_file(closure, case, r):
+    if closure_is_the_study(closure):
+        return f"results/runs/{case}/r{r}/run.nc"
+    return f"results/closures/{closure}/runs/{case}/r{r}/run.nc"
 
 
 def answer_closure_inputs():

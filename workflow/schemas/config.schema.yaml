@@ -158,7 +158,7 @@ properties:
   closures:
     type: object
     description: "snakemake closures: the study grid under each closure variant of the sediment model (docs/closures.md)"
-    default: {dp: null, selected: null, variants: {reference: []}}
+    default: {dp: null, selected: null, variants: {reference: []}, effect_cases: [[500, 25], [500, 0]], effect_variants: null, one_at_a_time: {}}
     properties:
       dp:
         type: [number, "null"]
@@ -177,6 +177,26 @@ properties:
         items: {type: string}
         minItems: 1
         description: the variants to run, in this order (the first is the reference); null runs every variant
+      effect_cases:
+        type: array
+        items: {type: array, items: {type: integer, minimum: 0}, minItems: 2, maxItems: 2}
+        minItems: 1
+        default: [[500, 25], [500, 0]]
+        description: "snakemake closure_effects: the cases, [apron length, barrier height] (mm), on which each variant's one-at-a-time effect on the figure of merit is measured"
+      effect_variants:
+        type: [array, "null"]
+        items: {type: string}
+        default: null
+        description: the variants and moved constants closure_effects measures (after the reference); null measures all of them
+      one_at_a_time:
+        type: object
+        default: {}
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+        additionalProperties:
+          type: array
+          minItems: 1
+          items: {type: string, pattern: "^[a-z_][a-z0-9_.]*=.+$"}
+        description: "name: the --set list of one constant moved alone (closure_effects only; not a closure of the study)"
     required: [dp, variants]
     additionalProperties: false
   convergence:

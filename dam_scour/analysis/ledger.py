@@ -1,0 +1,87 @@
+"""The closure ledger's measured column (docs/closures.md): the effect of each closure
+variant, or of one constant moved alone, on the figure of merit of a few study cases,
+against the reference closure; and the ledger page, rendered from the committed record
+of those effects so that no number in it is typed by hand."""
+
+import re
+
+import numpy as np
+import pandas as pd
+
+from dam_scour.analysis.database import figure_of_merit
+from dam_scour.analysis.ensemble import case_samples, compare, welch_interval
+from dam_scour.case import case_label
+
+COLUMNS = ["variant", "settings", "apron_length", "barrier_height", "case", "dp",
+           "realizations", "reference_mean", "mean", "effect", "ci_low", "ci_high",
+           "verdict"]
+
+
+def one_at_a_time_effects(studies: dict, settings: dict, name="max_scour_depth",
+                          instant=None, confidence=0.95, design_margin=0.002,
+                          dp=None) -> pd.DataFrame:
+    """studies: {variant: study dataset of the effect cases}, the reference first.
+    One row per variant and case: the variant's ensemble mean minus the reference's
+    (mm), its Welch interval at `confidence`, and the verdict of ensemble.compare
+    (different / equivalent within +-design_margin / not resolved)."""
+    names = list(studies)
+    reference = case_samples(figure_of_merit(studies[names[0]], name, instant))
+    rows = []
+    for variant in names[1:]:
+        samples = case_samples(figure_of_merit(studies[variant], name, instant))
+        for key in sorted(reference, key=lambda k: (k[0], -k[1])):
+            if key not in samples:
+                continue
+            a, b = samples[key], reference[key]
+            d, lo, hi = welch_interval(a, b, confidence)
+            rows.append({"variant": variant, "settings": "; ".join(settings.get(variant, [])),
+                         "apron_length": key[0], "barrier_height": key[1],
+                         "case": case_label(*key), "dp": dp,
+                         "realizations": min(a.size, b.size),
+                         "reference_mean": 1000.0 * b.mean(), "mean": 1000.0 * a.mean(),
+                         "effect": 1000.0 * d, "ci_low": 1000.0 * lo,
+                         "ci_high": 1000.0 * hi,
+                         "verdict": compare(a, b, design_margin, confidence)})
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+# a cell of the ledger's template: {{effect: variant_a, variant_b}}
+PLACEHOLDER = re.compile(r"\{\{\s*effect:\s*([a-z0-9_,\s]+?)\s*\}\}")
+
+
+def _signed(v):
+    return f"{v:+.1f}" if np.isfinite(v) else "n/a"
+
+
+def effect_cell(effects: pd.DataFrame, variants) -> str:
+    """The measured effect of the variants on each case, as one table cell: per variant,
+    per case (the table's order) 'effect [low, high]' in mm, in bold where the interval
+    excludes zero, and 'equivalent' where it lies inside the design margin."""
+    parts = []
+    for variant in variants:
+        rows = effects[effects.variant == variant]
+        if rows.empty:
+            raise KeyError(f"the effects record has no variant '{variant}'")
+        cells = []
+        for _, r in rows.iterrows():
+            text = f"{_signed(r.effect)} [{_signed(r.ci_low)}, {_signed(r.ci_high)}]"
+            if r.verdict == "different":
+                text = f"**{text}**"
+            elif r.verdict == "equivalent":
+                text += " equivalent"
+            cells.append(text)
+        parts.append(f"`{variant}`: " + " / ".join(cells))
+    return "; ".join(parts)
+
+
+def render_ledger(template: str, effects: pd.DataFrame) -> str:
+    """The ledger page: the template with each {{effect: ...}} replaced by its cell,
+    and the record's provenance (cases, dp, K) where {{effect_setup}} stands."""
+    cases = list(dict.fromkeys(effects.case))
+    dp = effects.dp.dropna().unique()
+    k = int(effects.realizations.min()) if len(effects) else 0
+    setup = (f"{' / '.join(cases)}, dp = {dp[0] * 1000:g} mm, K = {k} realizations per "
+             "case and variant" if len(dp) else "no record")
+    text = template.replace("{{effect_setup}}", setup)
+    return PLACEHOLDER.sub(
+        lambda m: effect_cell(effects, [v.strip() for v in m.group(1).split(",")]), text)
