@@ -21,6 +21,7 @@ include: "workflow/rules/refine.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/animation.smk"
 include: "workflow/rules/closures.smk"
+include: "workflow/rules/resolve.smk"
 
 
 rule all:

@@ -24,7 +24,18 @@ equivalence_margin: 0.0005
 # m; two cases are equivalent when the 90 % interval of their difference lies within
 # +- this (docs/uncertainty.md)
 design_margin: 0.002
+# the cost of a design, by which the recommended case is the cheapest good one
+# (docs/uncertainty.md): per metre of apron plus per metre of barrier height; these
+# weights are the cross-section (m2) the study scene builds, the apron a floor block
+# floor.level = 0.1 m thick and the barrier barrier.length = 0.1 m long
+cost: {per_m_apron: 0.1, per_m_barrier_height: 0.1, units: m2}
 claims: {peak_time: 1.2, time_band: 0.2}   # s; "maximum scour near 1.2 s" means within the band
+# snakemake --cores 2 resolve (docs/uncertainty.md): rounds of `step` more realizations
+# for the cases not yet different from or equivalent to the least, each case up to
+# max_realizations, while the added runs' core-hours stay within budget_core_h (about
+# 60 runs of the default study's dp per core-hour on this machine); the recommended
+# design of every round by `cost`
+resolve: {budget_core_h: 1.0, max_realizations: 9, step: 2}
 # snakemake --cores 2 refine: heights half way between the grid's up to this, and the
 # apron length half way between the two best cases' (solver/refinement.py)
 refine: {max_height_mm: 50}

@@ -68,6 +68,22 @@ def test_params_readme_documents_every_key_of_the_study():
         assert documented.get(key), f"params/study.yaml key {key} has no description"
 
 
+def test_the_closure_ledger_is_rendered_from_its_effects_record():
+    """docs/closures.md is what the rule renders from its template and the committed
+    effects record; every variant the template names is in the record, which holds
+    the reference's K >= 3 realizations per case (the issue's floor for an interval
+    worth reading)."""
+    import pandas as pd
+
+    from dam_scour.analysis.ledger import render_ledger
+
+    effects = pd.read_csv(ROOT / "docs" / "validation" / "closure_effects.csv")
+    template = (ROOT / "workflow" / "templates" / "closures.md").read_text()
+    assert (ROOT / "docs" / "closures.md").read_text() == render_ledger(template, effects), \
+        "stale: run snakemake --cores 1 docs/closures.md"
+    assert (effects.realizations >= 3).all()
+
+
 def test_the_closure_ledger_lists_every_sediment_key_with_its_default():
     """docs/closures.md has a row for every key of a scene's sediment: block, and the
     default it states is the schema's (a number or a choice; None reads as derived)."""

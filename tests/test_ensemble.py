@@ -235,3 +235,65 @@ def test_two_one_sided_tests_call_equal_cases_equivalent_and_open_ones_not():
     dof = (va + vb) ** 2 / (va**2 / (a.size - 1) + vb**2 / (b.size - 1))
     half = stats.t.ppf(0.95, dof) * np.sqrt(va + vb)
     assert (lo, hi) == pytest.approx((d - half, d + half), rel=1e-12)
+
+
+def test_compare_gives_the_three_verdicts_of_a_design_decision():
+    """ensemble.compare against hand-made ensembles whose standing is known: 5 mm apart
+    with a 0.1 mm spread (different), 0.2 mm apart with the same spread (equivalent
+    within +-2 mm, although resolved: too small to matter), 0.2 mm apart with a 3 mm
+    spread (neither: not resolved)."""
+    from dam_scour.analysis.ensemble import compare
+
+    tight = np.array([0.0200, 0.0201, 0.0199, 0.0200])
+    assert compare(tight + 0.005, tight, 0.002) == "different"
+    assert compare(tight + 0.0002, tight, 0.002) == "equivalent"
+    noisy = tight + np.array([0.003, -0.003, 0.0015, -0.0015])
+    assert compare(noisy + 0.0002, tight, 0.002) == "not resolved"
+
+
+def test_the_recommended_design_is_the_cheapest_of_those_as_good_as_the_least():
+    """Least at L = 0.75 m, H = 25 mm; L = 0.25 m, H = 25 mm 0.3 mm worse with a tight
+    spread (equivalent within 2 mm) and every other case 10 mm worse. By the cost rule
+    0.1 L + 0.1 H (m2) the recommended case is L = 0.25 m, H = 25 mm, saving
+    (0.0775 - 0.0275) / 0.0775 = 65 % of the structure; with the apron free and only
+    the barrier costing, the least case itself (H = 25 mm at every L costs the same,
+    the tie goes to the smaller mean)."""
+    means = np.full((len(L), len(H)), 0.060)
+    means[2, 1] = 0.040
+    means[0, 1] = 0.0403
+    ds = study(means, 0.0001, 4)
+    best = optimum(ds, margin=0.0005, design_margin=0.002,
+                   cost={"per_m_apron": 0.1, "per_m_barrier_height": 0.1, "units": "m2"})
+    rec = best["recommended"]
+    assert (rec["apron_length"], rec["barrier_height"]) == (0.25, 0.025)
+    assert rec["standing"].startswith("equivalent")
+    assert rec["saving"] == pytest.approx(0.05 / 0.0775, rel=1e-12)
+    assert "65 % less structure" in best["statement"]
+    barrier_only = optimum(ds, margin=0.0005, design_margin=0.002,
+                           cost={"per_m_apron": 0.0, "per_m_barrier_height": 1.0})
+    rec = barrier_only["recommended"]
+    assert (rec["apron_length"], rec["barrier_height"]) == (0.75, 0.025)
+    assert rec["standing"] == "the least mean" and rec["saving"] == 0.0
+
+
+def test_a_claim_of_no_effect_is_tested_for_equivalence():
+    """'The apron length matters little' (within +-2 mm): S independent of L with a
+    0.1 mm spread holds (equivalent) at every barrier state; S 6 mm deeper at the
+    longest apron is refuted (different); a 0.5 mm effect with realizations 4 mm either
+    side of the mean, K = 2, is not resolved. The interval reported is the 90 % one of the test."""
+    flat = np.tile(np.array([0.05, 0.04, 0.045, 0.05, 0.055]), (len(L), 1))
+
+    def rows(table):
+        return table[table.claim.str.startswith("the apron length matters little")]
+
+    same = rows(claims_table(study(flat, 0.0001, 4), design_margin=0.002))
+    assert list(same.verdict) == ["holds"] * len(H) and set(same.test) == {"equivalence"}
+    assert (same.ci_high - same.ci_low < 2 * 2.0).all()  # mm: inside the margin
+    steep = flat + np.array([0.0, 0.003, 0.006])[:, None]
+    assert list(rows(claims_table(study(steep, 0.0001, 4), design_margin=0.002)).verdict) \
+        == ["refuted"] * len(H)
+    open_ = study(flat + np.array([0.0, 0.0, 0.0005])[:, None], 0.0, 2)
+    open_["max_scour_depth"] = open_.max_scour_depth + xr.DataArray([-0.004, 0.004],
+                                                                     dims="realization")
+    assert set(rows(claims_table(open_, design_margin=0.002)).verdict) == {"not resolved"}
+    assert rows(claims_table(study(flat, 0.0001, 4))).empty  # no margin: no such claim

@@ -168,6 +168,16 @@ def test_optimum_is_the_least_ensemble_mean(finished):
                                                        / best["barrier_height"])
     else:
         assert best["ratio_L_over_H"] is None
+    # the recommended design: the cheapest, by the cost rule worked by hand here, of the
+    # least, the cases not distinguishable from it and those equivalent to it
+    rule = best["cost_rule"]
+    assert rule == {"per_m_apron": 0.1, "per_m_barrier_height": 0.1, "units": "m2"}
+    good = same | {(c["apron_length"], c["barrier_height"])
+                   for c in best["equivalent_to_least"]}
+    rec = best["recommended"]
+    assert (rec["apron_length"], rec["barrier_height"]) in good
+    assert rec["cost"] == pytest.approx(min(0.1 * a + 0.1 * b for a, b in good))
+    assert rec["candidates"] == len(good) and "recommended:" in best["statement"]
 
 
 def test_catalogue_has_one_row_per_run(finished):
@@ -187,6 +197,10 @@ def test_claims_table_is_computed(finished):
     low = claims[claims.claim.str.startswith("a low barrier")]
     assert len(low) == 2 and np.all(np.isfinite(low.value))
     assert (claims.claim.str.startswith("the apron length matters less")).sum() == 1
+    # the claim of no effect, tested for equivalence at each barrier state of the grid
+    little = claims[claims.claim.str.startswith("the apron length matters little")]
+    assert len(little) == 2 and set(little.test) == {"equivalence"}
+    assert set(claims.test) == {"difference", "equivalence"}
 
 
 
@@ -700,3 +714,64 @@ def test_closures_target_tests_the_claims_under_each_closure(finished):
     assert page.index("## What holds under every closure") < page.index("## The optimum")
     for row in robust.itertuples():
         assert f"| {row.claim} | {row.case} | **{row.robust}** |" in page
+
+
+def test_closure_effects_measure_each_variant_against_the_reference(finished):
+    """snakemake closure_effects on the test profile (Wong & Parker's law and rest_speed
+    twice, on two cases): one row per variant and case, each effect the difference of
+    the ensemble means that the closure study's own database holds for Wong & Parker
+    (its runs are shared), and a verdict from the three."""
+    r = snakemake(finished, "--workflow-profile", "workflow/profiles/test",
+                  "closure_effects")
+    assert r.returncode == 0, r.stderr[-3000:]
+    results = finished / "results"
+    effects = pd.read_csv(results / "closures" / "effects.csv")
+    assert list(dict.fromkeys(effects.variant)) == ["wong_parker", "rest_speed_twice"]
+    assert len(effects) == 4 and (effects.realizations == 2).all()
+    assert set(effects.verdict) <= {"different", "equivalent", "not resolved"}
+    wp = effects[effects.variant == "wong_parker"]
+    with xr.open_dataset(results / "closures" / "study.nc") as ds:
+        means = ds.max_scour_depth.mean("realization") * 1000
+        for row in wp.itertuples():
+            sel = means.sel(apron_length=row.apron_length, barrier_height=row.barrier_height)
+            want = float(sel.sel(closure="wong_parker") - sel.sel(closure="reference"))
+            assert row.effect == pytest.approx(want, abs=1e-3)  # the csv's 4 digits
+    assert (effects.ci_low <= effects.effect).all() and (effects.effect <= effects.ci_high).all()
+
+
+def test_resolve_adds_realizations_only_where_the_standing_is_open(finished):
+    """snakemake resolve on the test profile, with a design margin of a nanometre so that
+    the tiny study's equivalent cases are open: round 0 is the study's own runs (none is
+    computed again), each later round grows only the cases the round before left not
+    resolved (and the least), no round plans past the budget, and every case ends
+    different, equivalent or stopped by the cap or the budget."""
+    results = finished / "results"
+    study_runs = sorted(results.glob("runs/*/r[01]/run.nc"))
+    stamps = [p.stat().st_mtime_ns for p in study_runs]
+    r = snakemake(finished, "--workflow-profile", "workflow/profiles/test", "resolve",
+                  "--config", "design_margin=1e-9")
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert [p.stat().st_mtime_ns for p in study_runs] == stamps
+    rounds = [json.loads(p.read_text()) for p in
+              sorted((results / "resolve").glob("round*.json"),
+                     key=lambda p: int(p.stem[5:]))]
+    assert len(rounds) >= 2 and rounds[0]["runs"] == 8
+    for before, after in zip(rounds, rounds[1:], strict=False):
+        k_before = {c["case"]: c["realizations"] for c in before["cases"]}
+        grew = {c["case"] for c in after["cases"] if c["realizations"] > k_before[c["case"]]}
+        assert grew == set(before["next"]["grow"]) and grew
+        assert {c["case"] for c in before["cases"] if c["case"] in grew} <= {
+            c["case"] for c in before["cases"] if c["verdict"] in ("not resolved",
+                                                                    "least mean")}
+    for plan in rounds:
+        assert plan["added_core_h"] + plan["planned_core_h"] <= plan["budget_core_h"] + 1e-12
+    decision = json.loads((results / "resolve" / "decision.json").read_text())
+    assert decision["rounds"] == len(rounds)
+    for case in decision["cases"]:
+        assert case["stopped"] in ("resolved", "max_realizations", "budget")
+        assert (case["stopped"] == "resolved") == (
+            case["verdict"] in ("different", "equivalent")
+            or (case["verdict"] == "least mean"
+                and all(c["verdict"] != "not resolved" for c in decision["cases"])))
+    table = pd.read_csv(results / "resolve" / "rounds.csv")
+    assert len(table) == 4 * len(rounds)

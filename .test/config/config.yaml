@@ -21,3 +21,5 @@ closures:  # two of the study's closures (the variants repeat params/study.yaml'
   effect_variants: [wong_parker, rest_speed_twice]
   one_at_a_time:  # one constant moved alone (the study's list is params/study.yaml's)
     rest_speed_twice: [sediment.rest_speed=0.01]
+# a tiny budget: one or two rounds of the 2 x 2 grid's runs (each a few core-seconds)
+resolve: {budget_core_h: 0.004, max_realizations: 4, step: 1}

@@ -10,7 +10,7 @@ import math
 import pandas as pd
 import xarray as xr
 
-from dam_scour.analysis.database import case_table
+from dam_scour.analysis.database import case_table, recommended_statement
 from dam_scour.case import case_label
 
 MM = 1000.0  # the page shows lengths in mm
@@ -46,9 +46,11 @@ def case_grid(table, best):
 
 
 def claims_table(claims):
-    lines = ["| claim | case | effect | 95 % interval | verdict |", "|---|---|---|---|---|"]
+    lines = ["| claim | case | effect | interval | verdict |", "|---|---|---|---|---|"]
     for r in claims.itertuples():
         interval = ("-" if pd.isna(r.ci_low) else f"{r.ci_low:g} to {r.ci_high:g}")
+        if getattr(r, "test", "difference") == "equivalence":
+            interval += " (90 %, two one-sided tests)"
         lines.append(f"| {r.claim} | {r.case} | {r.value:g} {r.units} | {interval} "
                      f"| {r.verdict} |")
     return lines
@@ -123,6 +125,18 @@ def answer_page(study, optimum_json, claims_csv, catalogue_csv, name, instant=No
              "rewrites it. How to read it: README.md, docs/uncertainty.md.", ""]
     if robust_csv is not None:
         lines += robust_section(robust_csv, closure_optimum_json)
+    rec = best.get("recommended")
+    if rec is not None:
+        rule = best["cost_rule"]
+        lines += ["## The recommended design", "",
+                  f"**{recommended_statement(best)}**", "",
+                  f"- The cheapest of the {rec['candidates']} case(s) that are the least, "
+                  "not distinguishable from it, or equivalent to it within the design "
+                  f"margin (+-{_mm(best['design_margin'])} mm), by the cost rule "
+                  f"{rule['per_m_apron']:g} per m of apron + "
+                  f"{rule['per_m_barrier_height']:g} per m of barrier height "
+                  f"({rule.get('units', 'cost units')}): {rec['cost']:.4g} against "
+                  f"{rec['least_cost']:.4g} for the least-mean case.", ""]
     lines += ["## The optimum", "", f"**{best['statement']}**", ""]
     lo, hi = best.get("value_ci") or [math.nan, math.nan]
     lines += [f"- Least ensemble mean of `{name}`: "
@@ -145,7 +159,10 @@ def answer_page(study, optimum_json, claims_csv, catalogue_csv, name, instant=No
               "realizations per case; bold: the least mean.", ""]
     lines += case_grid(table, best)
     lines += ["", "## The paper's claims", "",
-              "holds / refuted: the interval excludes zero; not resolved: it does not.", ""]
+              "holds / refuted: the 95 % interval excludes zero; not resolved: it does not. "
+              "A claim of no effect holds where its 90 % interval lies inside the design "
+              "margin (equivalent), is refuted where its 95 % interval excludes zero "
+              "(different), and is otherwise not resolved.", ""]
     lines += claims_table(claims)
     lines += ["", "## How this was computed", ""] + prov
     return "\n".join(lines) + "\n"

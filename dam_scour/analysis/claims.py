@@ -9,9 +9,18 @@ import numpy as np
 import pandas as pd
 
 from dam_scour.analysis.database import figure_of_merit
-from dam_scour.analysis.ensemble import case_samples, mean_draws, t_half, welch_interval
-
-NOT_RESOLVED = "not resolved"
+from dam_scour.analysis.ensemble import (
+    DIFFERENT,
+    EQUIVALENT,
+    NOT_RESOLVED,
+    case_samples,
+    compare,
+    equivalence_interval,
+    mean_draws,
+    t_half,
+    welch_interval,
+)
+from dam_scour.case import barrier_label
 
 
 def _verdict(lo, hi, holds_if_negative=True, margin=0.0):
@@ -37,10 +46,12 @@ def _mm(v):
 
 def claims_table(ds, name="max_scour_depth", instant=None, confidence=0.95,
                  peak_time=1.2, time_band=0.2, margin=0.0, n_boot=10000,
-                 seed=0) -> pd.DataFrame:
+                 seed=0, design_margin=None) -> pd.DataFrame:
     """One row per claim and apron length (and a summary row where a claim spans the
     grid): the measured effect in mm (or s), its confidence interval, and the verdict
-    (an effect is resolved only where its interval lies beyond +-margin, in m)."""
+    (an effect is resolved only where its interval lies beyond +-margin, in m). With a
+    design_margin (m), the claim of no effect ("the apron length matters little") is
+    tested for equivalence: `test` says which kind of test gave each verdict."""
     samples = case_samples(figure_of_merit(ds, name, instant))
     Ls = sorted({k[0] for k in samples})
     Hs = sorted({k[1] for k in samples})
@@ -68,7 +79,36 @@ def claims_table(ds, name="max_scour_depth", instant=None, confidence=0.95,
     rows.extend(_length_against_height(samples, Ls, Hs, what, confidence, margin, n_boot,
                                        seed))
     rows.extend(_peak_time_rows(ds, peak_time, time_band, confidence))
-    return pd.DataFrame(rows)
+    table = pd.DataFrame(rows).assign(test="difference")
+    if design_margin is not None:
+        extra = pd.DataFrame(_length_matters_little(samples, Ls, Hs, what, confidence,
+                                                    design_margin))
+        table = pd.concat([table, extra.assign(test="equivalence")], ignore_index=True)
+    return table
+
+
+def _length_matters_little(samples, Ls, Hs, what, confidence, design_margin):
+    """A claim of no effect, tested both ways (docs/uncertainty.md): per barrier state,
+    S(longest apron) - S(shortest); holds where the two one-sided tests put it inside
+    +-design_margin (its 2 confidence - 1 interval, reported here), refuted where its
+    `confidence` interval excludes zero, else not resolved."""
+    if len(Ls) < 2:
+        return []
+    rows = []
+    short, long = Ls[0], Ls[-1]
+    for H in Hs:
+        if (short, H) not in samples or (long, H) not in samples:
+            continue
+        a, b = samples[(long, H)], samples[(short, H)]
+        verdict = {DIFFERENT: "refuted", EQUIVALENT: "holds"}.get(
+            compare(a, b, design_margin, confidence), NOT_RESOLVED)
+        d, lo, hi = equivalence_interval(a, b, confidence)
+        rows.append(_row(f"the apron length matters little (within +-"
+                         f"{design_margin * 1000:g} mm)", barrier_label(H),
+                         f"{what}: S(L = {long:g} m) - S(L = {short:g} m); "
+                         f"{(2 * confidence - 1) * 100:g} % interval (two one-sided tests)",
+                         _mm(d), _mm(lo), _mm(hi), "mm", verdict))
+    return rows
 
 
 def _optimum_height_rows(samples, L, Hs, what, confidence, margin, near=0.025):

@@ -21,6 +21,7 @@ from dam_scour.analysis.ensemble import (
     indistinguishable,
     probability_least,
     t_interval,
+    welch_interval,
 )
 from dam_scour.case import barrier_label, case_label  # noqa: F401 (part of this API)
 from dam_scour.errors import InputError
@@ -146,7 +147,7 @@ def _ratio(L, H):
 
 
 def optimum(ds, name="max_scour_depth", instant=None, confidence=0.95, margin=0.0,
-            n_draws=10000, seed=0, design_margin=None) -> dict:
+            n_draws=10000, seed=0, design_margin=None, cost=None) -> dict:
     """The least case by the ensemble mean of a figure of merit, with its confidence:
     the probability that each case is the least (ensemble.probability_least) and the
     cases not distinguishable from it at `confidence` (Welch's t-test) or closer to it
@@ -189,8 +190,63 @@ def optimum(ds, name="max_scour_depth", instant=None, confidence=0.95, margin=0.
         out["design_margin"] = design_margin
         out["equivalent_to_least"] = equivalent_cases(samples, (L, H), means, design_margin,
                                                       confidence)
+    if cost is not None:
+        out["cost_rule"] = dict(cost)
+        out["recommended"] = recommended_case(out, samples, cost, confidence)
     out["statement"] = optimum_statement(out)
     return out
+
+
+def structure_cost(L, H, cost) -> float:
+    """The cost of the structure a case builds by the cost rule (params/study.yaml
+    `cost`): per_m_apron per metre of apron plus per_m_barrier_height per metre of
+    barrier height."""
+    return float(cost["per_m_apron"]) * L + float(cost["per_m_barrier_height"]) * H
+
+
+def recommended_case(best, samples, cost, confidence=0.95) -> dict:
+    """The smallest good design: the cheapest case (structure_cost) among the least-mean
+    case, those not distinguishable from it and those equivalent to it within the design
+    margin (a tie in cost goes to the smaller mean), with how it stands against the
+    least and what it saves."""
+    least = (best["apron_length"], best["barrier_height"])
+    good = {least: "the least mean"}
+    for c in best["indistinguishable"]:
+        good.setdefault((c["apron_length"], c["barrier_height"]),
+                        f"not distinguishable from the least at {confidence * 100:g} %")
+    for c in best.get("equivalent_to_least", []):
+        # equivalence is the stronger statement: it bounds the loss by the margin
+        good[(c["apron_length"], c["barrier_height"])] = (
+            f"equivalent to the least within +-{best['design_margin'] * 1000:g} mm")
+    means = {k: float(v.mean()) for k, v in samples.items()}
+    key = min(good, key=lambda k: (round(structure_cost(*k, cost), 12), means[k]))
+    d, lo, hi = welch_interval(samples[key], samples[least], confidence)
+    c_best, c_key = structure_cost(*least, cost), structure_cost(*key, cost)
+    return {"apron_length": key[0], "barrier_height": key[1],
+            "ratio_L_over_H": _ratio(*key), "mean": means[key], "standing": good[key],
+            "difference": float(d), "difference_ci": [_finite(lo), _finite(hi)],
+            "cost": c_key, "least_cost": c_best,
+            "saving": (c_best - c_key) / c_best if c_best > 0 else 0.0,
+            "candidates": len(good)}
+
+
+def recommended_statement(best) -> str:
+    """'L = 0.50 m, H = 25 mm: equivalent to the least within +-2 mm, 30 % less
+    structure than the least-mean case (L = ..., H = ...)'."""
+    rec = best["recommended"]
+    label = case_label(rec["apron_length"], rec["barrier_height"])
+    least = case_label(best["apron_length"], best["barrier_height"])
+    if rec["standing"] == "the least mean":
+        return (f"recommended: {label}, the least mean; none of the "
+                f"{rec['candidates'] - 1} case(s) as good costs less")
+    units = "mm" if best["figure_of_merit"].endswith(("depth", "height")) else ""
+    scale = 1000.0 if units else 1.0
+    lo, hi = rec["difference_ci"]
+    interval = (f" (difference {rec['difference'] * scale:+.1f} {units}, "
+                f"{best['confidence'] * 100:g} % interval [{lo * scale:+.1f}, "
+                f"{hi * scale:+.1f}])" if lo is not None and hi is not None else "")
+    return (f"recommended: {label}: {rec['standing']}{interval}, "
+            f"{rec['saving'] * 100:.0f} % less structure than the least-mean case ({least})")
 
 
 def _finite(v):
@@ -220,6 +276,8 @@ def optimum_statement(best) -> str:
     if same:
         text += (f"; {len(same)} case(s) equivalent to it within "
                  f"+-{best['design_margin'] * 1000:g} mm")
+    if "recommended" in best:
+        text += "; " + recommended_statement(best)
     return text
 
 

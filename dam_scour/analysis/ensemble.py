@@ -151,16 +151,15 @@ NOT_RESOLVED = "not resolved"
 
 
 def compare(a, b, design_margin, confidence=0.95):
-    """The standing of two ensembles (docs/uncertainty.md): 'different' where the
-    confidence interval of mean(a) - mean(b) excludes zero, 'equivalent' where the
-    two one-sided tests put it inside +-design_margin, else 'not resolved'. A difference
-    may be resolved and smaller than the margin; it is then both, and reported as
-    different (the sign is known)."""
+    """The standing of two ensembles (docs/uncertainty.md): 'equivalent' where the two
+    one-sided tests put mean(a) - mean(b) inside +-design_margin, 'different' where its
+    confidence interval excludes zero, else 'not resolved'. A difference both resolved
+    and inside the margin is equivalent: for a design it is too small to matter."""
+    if equivalent(a, b, design_margin, confidence):
+        return EQUIVALENT
     _, lo, hi = welch_interval(a, b, confidence)
     if np.isfinite(lo) and np.isfinite(hi) and (lo > 0.0 or hi < 0.0):
         return DIFFERENT
-    if equivalent(a, b, design_margin, confidence):
-        return EQUIVALENT
     return NOT_RESOLVED
 
 

@@ -350,6 +350,11 @@ def _scour_lines(ds, out, along, over, best, name, instant, envelope=None):
             ax.plot(pts[0], pts[1], "o", mfc="none", mec="r", ms=9,
                     label="not distinguishable from the least")
             ax.set_title("optimum not resolved", color="r")
+        rec = best.get("recommended")
+        if rec is not None:
+            ax.plot(_on_axis(rec[along], along) + dodge[rec[over]], rec["mean"] * scale,
+                    "s", mfc="none", mec="k", mew=1.2, ms=11,
+                    label="recommended (the cheapest as good as the least)")
         ax.set_xlabel("barrier height H [mm]" if along == "barrier_height"
                       else "apron length L [m]")
         ax.set_xticks(_on_axis(np.asarray(sorted(table[along].unique())), along))

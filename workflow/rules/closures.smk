@@ -79,6 +79,7 @@ rule closure_summary:
         peak_time=config["claims"]["peak_time"],
         time_band=config["claims"]["time_band"],
         margin=config["equivalence_margin"],
+        design_margin=config["design_margin"],
     conda:
         "../envs/sph.yaml"
     log:

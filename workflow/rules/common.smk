@@ -4,6 +4,7 @@
 import importlib
 import importlib.metadata
 import importlib.util
+import json
 import os
 import re
 import sys
@@ -164,6 +165,7 @@ wildcard_constraints:
     dp_um=r"\d+",
     cfl=r"\d+",
     cs=r"\d+",
+    n=r"\d+",
 
 
 def realization_seed(case, realization):
@@ -402,3 +404,32 @@ def answer_closure_inputs():
         return {}
     return {"robust": "results/robust_claims.csv",
             "closure_optimum": "results/closures/optimum.json"}
+
+
+# -- realizations where they decide (rules/resolve.smk) --
+
+def resolve_runs(n):
+    """(case, realization) of round n: the study's runs, then each round's plan."""
+    if n == 0:
+        return RUNS
+    with open(checkpoints.resolve_round.get(n=n - 1).output[0]) as f:
+        plan = json.load(f)["next"]
+    return [(case, r) for case, k in plan["realizations"].items() for r in range(k)]
+
+
+def resolve_round_inputs(wildcards):
+    n = int(wildcards.n)
+    files = {"runs": [f"results/runs/{case}/r{r}/run.nc" for case, r in resolve_runs(n)]}
+    if n > 0:
+        files["previous"] = f"results/resolve/round{n - 1}.json"
+    return files
+
+
+def resolve_round_files(wildcards):
+    """Every round's plan up to the one that ends the loop."""
+    n = 0
+    while True:
+        with open(checkpoints.resolve_round.get(n=n).output[0]) as f:
+            if json.load(f)["done"]:
+                return [f"results/resolve/round{k}.json" for k in range(n + 1)]
+        n += 1

@@ -39,6 +39,7 @@ rule optimum:
         confidence=config["confidence"],
         margin=config["equivalence_margin"],
         design_margin=config["design_margin"],
+        cost=config["cost"],
     conda:
         "../envs/sph.yaml"
     log:
@@ -63,6 +64,7 @@ rule claims:
         peak_time=config["claims"]["peak_time"],
         time_band=config["claims"]["time_band"],
         margin=config["equivalence_margin"],
+        design_margin=config["design_margin"],
     conda:
         "../envs/sph.yaml"
     log:

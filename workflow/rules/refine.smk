@@ -63,6 +63,7 @@ rule refine_optimum:
         confidence=config["confidence"],
         margin=config["equivalence_margin"],
         design_margin=config["design_margin"],
+        cost=config["cost"],
     conda:
         "../envs/sph.yaml"
     log:

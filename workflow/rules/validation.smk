@@ -31,3 +31,22 @@ rule params_readme:
         "results/benchmarks/params_readme.tsv"
     script:
         "../scripts/params_readme.py"
+
+
+rule closures_page:
+    """docs/closures.md, the closure ledger, from its template (workflow/templates/) and
+    the committed record of the one-at-a-time effects (docs/validation/closure_effects.csv,
+    a copy of closure_effects' results/closures/effects.csv)."""
+    input:
+        template="workflow/templates/closures.md",
+        effects="docs/validation/closure_effects.csv",
+    output:
+        "docs/closures.md",
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/closures_page.log",
+    benchmark:
+        "results/benchmarks/closures_page.tsv"
+    script:
+        "../scripts/closures_page.py"

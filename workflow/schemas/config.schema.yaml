@@ -155,6 +155,26 @@ properties:
     type: boolean
     default: false
     description: results/answer.md leads with the claims under every closure; the default target then runs the closure study (about ten times the study)
+  resolve:
+    type: object
+    description: "snakemake resolve: rounds of more realizations for the cases whose standing against the least is not resolved (docs/uncertainty.md)"
+    default: {budget_core_h: 1.0, max_realizations: 9, step: 2}
+    properties:
+      budget_core_h: {type: number, minimum: 0, description: core-hours the added runs may take (the study's own runs are not counted)}
+      max_realizations: {type: integer, minimum: 2, description: the most realizations a case gets}
+      step: {type: integer, minimum: 1, description: realizations added to a case per round}
+    required: [budget_core_h, max_realizations, step]
+    additionalProperties: false
+  cost:
+    type: object
+    description: "the cost rule of the recommended design (docs/uncertainty.md): cost = per_m_apron L + per_m_barrier_height H"
+    default: {per_m_apron: 0.1, per_m_barrier_height: 0.1, units: m2}
+    properties:
+      per_m_apron: {type: number, minimum: 0, description: cost per metre of apron length}
+      per_m_barrier_height: {type: number, minimum: 0, description: cost per metre of barrier height}
+      units: {type: string, description: "the cost's unit (m2: the cross-section built)"}
+    required: [per_m_apron, per_m_barrier_height]
+    additionalProperties: false
   closures:
     type: object
     description: "snakemake closures: the study grid under each closure variant of the sediment model (docs/closures.md)"

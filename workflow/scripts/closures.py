@@ -23,7 +23,8 @@ studies = {name: open_study(path).load()
            for name, path in zip(p.closures, sm.input.studies, strict=True)}
 claims = closure_claims(studies, name=p.figure_of_merit, instant=p.instant,
                         confidence=p.confidence, peak_time=p.peak_time,
-                        time_band=p.time_band, margin=p.margin)
+                        time_band=p.time_band, margin=p.margin,
+                        design_margin=p.design_margin)
 claims.to_csv(sm.output.claims, index=False, float_format="%.4g")
 robust = robust_claims(claims)
 robust.to_csv(sm.output.robust, index=False, float_format="%.4g")

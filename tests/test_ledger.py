@@ -1,0 +1,55 @@
+"""The closure ledger's measured column (analysis/ledger.py): one-at-a-time effects on
+hand-made studies whose effect is known, and the page rendered from them. These check
+the implementation (the effect and its verdict), not the sediment model."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from dam_scour.analysis.ledger import one_at_a_time_effects, render_ledger
+
+OFFSETS = np.array([-0.0001, 0.0, 0.0001])  # m: a sample sd of 0.1 mm, K = 3
+
+
+def _study(with_barrier, without):
+    values = np.array([[[without + o for o in OFFSETS], [with_barrier + o for o in OFFSETS]]])
+    return xr.Dataset({"max_scour_depth": (("apron_length", "barrier_height", "realization"),
+                                           values, {"units": "m"})},
+                      coords={"apron_length": [0.5], "barrier_height": [0.0, 0.025],
+                              "realization": np.arange(3)})
+
+
+def _effects():
+    studies = {"reference": _study(0.020, 0.030), "deeper": _study(0.026, 0.030),
+               "same": _study(0.0202, 0.0301)}
+    return one_at_a_time_effects(studies, {"deeper": ["sediment.x=1"]}, dp=0.0125)
+
+
+def test_an_effect_is_the_variant_minus_the_reference_with_its_verdict():
+    """+6 mm on the barrier case (different, its Welch interval by hand: the difference
+    of two samples of sd 0.1 mm, K = 3: +-t(0.975, 4) 0.1 sqrt(2/3) mm), 0 on the case
+    without; 0.2 / 0.1 mm off with that spread is equivalent within 2 mm."""
+    from scipy import stats
+
+    table = _effects()
+    deeper = table[table.variant == "deeper"].set_index("barrier_height")
+    assert deeper.loc[0.025, "effect"] == pytest.approx(6.0, abs=1e-9)
+    half = stats.t.ppf(0.975, 4) * 0.1 * np.sqrt(2 / 3)
+    assert deeper.loc[0.025, "ci_high"] - 6.0 == pytest.approx(half, rel=1e-9)
+    assert deeper.loc[0.025, "verdict"] == "different"
+    assert deeper.loc[0.0, "effect"] == pytest.approx(0.0, abs=1e-9)
+    assert deeper.loc[0.0, "verdict"] == "equivalent"
+    assert set(table[table.variant == "same"].verdict) == {"equivalent"}
+    assert list(table.case.drop_duplicates()) == ["L = 0.50 m, H = 25 mm",
+                                                  "L = 0.50 m, no barrier"]
+
+
+def test_the_page_puts_each_variants_effects_in_its_cell():
+    """{{effect: a, b}} becomes one cell with both variants, bold where resolved;
+    {{effect_setup}} states the cases, dp and K; an unknown variant is an error."""
+    table = _effects()
+    page = render_ledger("| k | {{effect: deeper, same}} |\n{{effect_setup}}\n", table)
+    assert "`deeper`: **+6.0 [" in page and "`same`: +0.2 [" in page
+    assert "dp = 12.5 mm, K = 3" in page and "{{" not in page
+    with pytest.raises(KeyError, match="nowhere"):
+        render_ledger("{{effect: nowhere}}", table)
