@@ -245,7 +245,11 @@ def test_submerged_slope_with_viscous_unyielded_material_fails():
 def test_rigid_unyielded_bed_does_not_creep_under_the_surge():
     """sediment.unyielded = rigid, study tank without barrier, dp = 0.02, 2 s: the lower
     half of the bed moves less than a quarter dp (the viscous option moves it ~40 mm,
-    see test_stability's long run); masses exact; the bed still scours."""
+    see test_stability's long run); masses exact; the bed still scours, by more than one
+    dp: the companion check that the held bed is not simply frozen. One dp, not two:
+    with the bed-load limit the sheared layer carries less than a particle per surge
+    (docs/sediment_model.md), and one dp is still 40 x the bed measure's 0.5 mm
+    accuracy (tests/test_bed_measure.py), so a bed that did not erode cannot pass."""
     sim, rec, _ = run_scene("study_case", ["barrier.height=0", "sediment.unyielded=rigid"],
                             dp=0.02, t_end=2.0)
     assert series(rec, "deep_bed_displacement").max() < 0.25 * 0.02

@@ -404,19 +404,39 @@ def test_lint_is_clean():
 HOSTILE = "cache_$(touch PWNED)_`touch PWNED2`_'q'"
 
 
-def test_cluster_generic_profile_submits_and_completes(tmp_path):
-    """The cluster profile, with its local submit command, runs two cases for real. A
-    config value holding $(...), backticks and quotes reaches its jobs as data through
-    a config file (they use it as a folder name; no command of it runs); on the command
-    line it is refused before anything is submitted."""
+def _cluster_project(tmp_path):
     project = project_copy(tmp_path)
     grid = project / ".test" / "config" / "grid.tsv"
     grid.write_text("apron_length_mm\tbarrier_height_mm\n250\t0\n500\t50\n")
+    return project
+
+
+def test_cluster_generic_profile_refuses_a_shell_value_and_plans_the_runs(tmp_path):
+    """The fast half of the cluster test below: a config value holding $(...), backticks
+    and quotes is refused on the command line before anything is submitted; from a
+    config file the same value is data, and the dry run plans the two cases x K = 2."""
+    project = _cluster_project(tmp_path)
     r = snakemake(project, "results/study.nc", "--workflow-profile",
                   "workflow/profiles/cluster-generic", *TEST_CONFIG,
                   "--config", f"numba_cache_dir={HOSTILE}")
     assert r.returncode != 0 and "--config numba_cache_dir: a value with" in r.stderr
     assert not (project / "results" / "runs").exists()
+    hostile = project / "hostile.yaml"
+    hostile.write_text(yaml.safe_dump({"numba_cache_dir": HOSTILE}))
+    r = snakemake(project, "-n", "results/study.nc", "--workflow-profile",
+                  "workflow/profiles/cluster-generic", "--configfiles", "params/study.yaml",
+                  ".test/config/config.yaml", str(hostile))
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert scheduled(r.stdout, "simulate") == 4
+    assert not list(project.rglob("PWNED*"))
+
+
+@pytest.mark.slow
+def test_cluster_generic_profile_submits_and_completes(tmp_path):
+    """The cluster profile, with its local submit command, runs two cases for real. A
+    config value holding $(...), backticks and quotes reaches its jobs as data through
+    a config file (they use it as a folder name; no command of it runs)."""
+    project = _cluster_project(tmp_path)
     hostile = project / "hostile.yaml"
     hostile.write_text(yaml.safe_dump({"numba_cache_dir": HOSTILE}))
     r = snakemake(project, "results/study.nc", "--workflow-profile",
@@ -699,6 +719,13 @@ def test_closures_target_tests_the_claims_under_each_closure(finished):
     best = json.loads((results / "closures" / "optimum.json").read_text())
     assert best["closures"] == ["reference", "wong_parker"]
     assert best["indistinguishable_union"] and "statement" in best
+    # the recommended design under each closure, and whether it is the same under all
+    designs = {(b["recommended"]["apron_length"], b["recommended"]["barrier_height"])
+               for b in best["per_closure"].values()}
+    same = best["recommended_under_every_closure"]
+    assert (same is not None) == (len(designs) == 1)
+    if same is not None:
+        assert designs == {(same["apron_length"], same["barrier_height"])}
     resolved = yaml.safe_load(next((results / "closures" / "wong_parker" / "runs").glob(
         "*/r0/scene.resolved.yaml")).read_text())
     assert resolved["sediment"]["bedload"] == "wong_parker"

@@ -113,16 +113,29 @@ def closure_optimum(studies: dict, **optimum_options) -> dict:
         statement = (f"no case is the least under every closure ({len(least)} differ); "
                      f"{len(union)} case(s) not distinguishable from the least under some "
                      "closure")
+    recommended = {(b["recommended"]["apron_length"], b["recommended"]["barrier_height"])
+                   for b in per.values() if "recommended" in b}
+    same_design = (next(iter(recommended)) if len(recommended) == 1
+                   and all("recommended" in b for b in per.values()) else None)
+    if recommended:
+        statement += ("; recommended under every closure: " + case_label(*same_design)
+                      if same_design is not None else
+                      f"; the recommended design depends on the closure ({len(recommended)} "
+                      "differ)")
     return {
         "closures": list(per),
         "least_under_every_closure": (None if always is None else
                                       {"apron_length": always[0],
                                        "barrier_height": always[1]}),
+        "recommended_under_every_closure": (None if same_design is None else
+                                            {"apron_length": same_design[0],
+                                             "barrier_height": same_design[1]}),
         "indistinguishable_union": [{"apron_length": a, "barrier_height": b,
                                      "ratio_L_over_H": r}
                                     for (a, b), r in sorted(union.items())],
         "statement": statement,
-        "per_closure": {name: {k: best[k] for k in ("apron_length", "barrier_height",
-                                                    "value", "resolved", "statement")}
+        "per_closure": {name: {k: best.get(k) for k in ("apron_length", "barrier_height",
+                                                        "value", "resolved", "recommended",
+                                                        "statement")}
                         for name, best in per.items()},
     }

@@ -80,6 +80,7 @@ rule closure_summary:
         time_band=config["claims"]["time_band"],
         margin=config["equivalence_margin"],
         design_margin=config["design_margin"],
+        cost=config["cost"],
     conda:
         "../envs/sph.yaml"
     log:

@@ -29,14 +29,16 @@ claims.to_csv(sm.output.claims, index=False, float_format="%.4g")
 robust = robust_claims(claims)
 robust.to_csv(sm.output.robust, index=False, float_format="%.4g")
 best = closure_optimum(studies, name=p.figure_of_merit, instant=p.instant,
-                       confidence=p.confidence, margin=p.margin)
+                       confidence=p.confidence, margin=p.margin,
+                       design_margin=p.design_margin, cost=dict(p.cost))
 with open(sm.output.optimum, "w") as f:
     json.dump(best, f, indent=2)
 write_study(closure_study(studies, dict(p.variants)), sm.output.study)
 # the reference closure's Fig 8/9 with the range of the means over every closure
 reference = studies[p.closures[0]]
 envelope = closure_envelope(studies, p.figure_of_merit, p.instant)
-reference_best = optimum(reference, p.figure_of_merit, p.instant, p.confidence, p.margin)
+reference_best = optimum(reference, p.figure_of_merit, p.instant, p.confidence, p.margin,
+                         design_margin=p.design_margin, cost=dict(p.cost))
 fig8(reference, reference_best, sm.output.vs_height, p.figure_of_merit, p.instant, envelope)
 fig9(reference, reference_best, sm.output.vs_length, p.figure_of_merit, p.instant, envelope)
 logging.info("%s", robust[["claim", "case", "robust"]].to_string(index=False))
