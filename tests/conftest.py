@@ -1,8 +1,20 @@
+import atexit
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
-import numpy as np
-import pandas as pd
-import pytest
+# One compiled-kernel cache for the whole session, before Numba is imported: the
+# in-process runs, the command-line subprocesses and the workflow's jobs (which take
+# NUMBA_CACHE_DIR from the environment) then compile once, not once per cache (a cold
+# compile is ~40 s). Tests of the cache itself set their own.
+if "NUMBA_CACHE_DIR" not in os.environ:
+    os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="dam_scour_test_numba_")
+    atexit.register(shutil.rmtree, os.environ["NUMBA_CACHE_DIR"], ignore_errors=True)
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import pytest  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -60,8 +60,12 @@ def test_bingham_plug_flow():
     assert sim.model.rheology.yield_intercept == pytest.approx(tau_y)  # phi = 0: c
 
 
-@pytest.mark.parametrize("unyielded", ["rigid", "viscous"])
-@pytest.mark.parametrize("water_depth", [0.25, 0.10])
+# each water depth and each treatment of unyielded sediment once in the default run;
+# the other two pairings with -m slow
+@pytest.mark.parametrize("water_depth, unyielded", [
+    (0.25, "rigid"), (0.10, "viscous"),
+    pytest.param(0.25, "viscous", marks=pytest.mark.slow),
+    pytest.param(0.10, "rigid", marks=pytest.mark.slow)])
 def test_settled_bed_stays_and_carries_buoyant_weight(water_depth, unyielded):
     """Case 5: 1 s of a still saturated bed under still water: the bed surface moves
     less than 0.25 dp and p' = (rho_sat - rho_w) g (z_top - z) within 10 % below the
@@ -329,7 +333,8 @@ def _rigid_bed_variant(raw):
     return rigid
 
 
-@pytest.mark.parametrize("unyielded", ["viscous", "rigid"])
+@pytest.mark.parametrize("unyielded", [pytest.param("viscous", marks=pytest.mark.slow),
+                                       "rigid"])  # the study's treatment by default
 def test_erodible_dam_break_runs_conserves_and_erodes(unyielded):
     """Case 7: runs to 0.75 s, masses exact, erosion at the dam site, front slower than
     over a rigid bed with the same water column; outputs at 0.25, 0.5, 0.75 s; with

@@ -57,12 +57,12 @@ def shared_kernel_cache(tmp_path_factory):
     first copy compiles (about half a minute a copy otherwise). Each copy runs the same
     installed solver, so the cached kernels are the ones it would compile."""
     before = os.environ.get("NUMBA_CACHE_DIR")
+    if before is not None:  # the session's (tests/conftest.py): already warm
+        yield
+        return
     os.environ["NUMBA_CACHE_DIR"] = str(tmp_path_factory.mktemp("numba_cache"))
     yield
-    if before is None:
-        del os.environ["NUMBA_CACHE_DIR"]
-    else:
-        os.environ["NUMBA_CACHE_DIR"] = before
+    del os.environ["NUMBA_CACHE_DIR"]
 
 
 @pytest.fixture(scope="module")
@@ -477,13 +477,18 @@ def test_a_bad_grid_fails_the_dry_run_naming_the_row(tmp_path, grid, message):
 
 def test_a_study_larger_than_max_runs_asks_for_allow_large(tmp_path):
     """realizations = 1000 on the grid is 15 000 runs: refused in the dry run with the
-    way out named; with allow_large it schedules them."""
+    way out named. With allow_large the study is scheduled: shown on the grid's 45 runs
+    against a max_runs of 20 (a dry run of 15 000 jobs takes a minute to plan)."""
     r = snakemake(ROOT, "-n", "--config", "realizations=1000")
     said = r.stdout + r.stderr  # Snakemake prints a parse error on either
     assert r.returncode != 0 and "pass --config allow_large=True" in said
     assert "15000 runs" in said
-    r = snakemake(ROOT, "-n", "--quiet", "--config", "realizations=1000", "allow_large=True")
+    project = project_copy(tmp_path)  # no runs of its own: every run is scheduled
+    r = snakemake(project, "-n", "--config", "max_runs=20")
+    assert r.returncode != 0 and "45 runs" in r.stdout + r.stderr
+    r = snakemake(project, "-n", "--config", "max_runs=20", "allow_large=True")
     assert r.returncode == 0, r.stderr[-2000:]
+    assert scheduled(r.stdout, "simulate") == 45
 
 
 @pytest.mark.parametrize("setting, key", [
@@ -782,7 +787,9 @@ def test_resolve_adds_realizations_only_where_the_standing_is_open(finished):
     rounds = [json.loads(p.read_text()) for p in
               sorted((results / "resolve").glob("round*.json"),
                      key=lambda p: int(p.stem[5:]))]
-    assert len(rounds) >= 2 and rounds[0]["runs"] == 8
+    cases = len(rounds[0]["cases"])  # the grid (an earlier test may have added a case)
+    assert len(rounds) >= 2 and rounds[0]["runs"] == 2 * cases
+    assert {c["realizations"] for c in rounds[0]["cases"]} == {2}
     for before, after in zip(rounds, rounds[1:], strict=False):
         k_before = {c["case"]: c["realizations"] for c in before["cases"]}
         grew = {c["case"] for c in after["cases"] if c["realizations"] > k_before[c["case"]]}
@@ -801,4 +808,4 @@ def test_resolve_adds_realizations_only_where_the_standing_is_open(finished):
             or (case["verdict"] == "least mean"
                 and all(c["verdict"] != "not resolved" for c in decision["cases"])))
     table = pd.read_csv(results / "resolve" / "rounds.csv")
-    assert len(table) == 4 * len(rounds)
+    assert len(table) == cases * len(rounds)

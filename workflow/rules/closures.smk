@@ -107,12 +107,13 @@ rule closure_effects:
     closure variant and moved constant on the figure of merit of closures.effect_cases,
     against the reference, with its interval and verdict."""
     input:
-        runs=[closure_run_file(v, case, r) for v, case, r in effect_runs()],
+        # functions: the effect cases are checked against the grid only when asked for
+        runs=lambda w: [closure_run_file(v, case, r) for v, case, r in effect_runs()],
     output:
         effects="results/closures/effects.csv",
     params:
-        runs=[(v, r, closure_run_sets(v, case, r)) for v, case, r in effect_runs()],
-        settings={v: closure_settings(v) for v in effect_variants()},
+        runs=lambda w: [(v, r, closure_run_sets(v, case, r)) for v, case, r in effect_runs()],
+        settings=lambda w: {v: closure_settings(v) for v in effect_variants()},
         scene=config["scene"],
         dp=closure_dp(),
         t_end=config["t_end"],
