@@ -8,11 +8,12 @@ import xarray as xr
 
 from dam_scour.analysis.ledger import one_at_a_time_effects, render_ledger
 
-OFFSETS = np.array([-0.0001, 0.0, 0.0001])  # m: a sample sd of 0.1 mm, K = 3
+OFFSETS = np.array([-0.0001, 0.0, 0.0001])  # m, per realization of the reference
+SHUFFLED = np.array([0.0001, -0.0001, 0.0])  # m: a variant's own offsets, K = 3
 
 
-def _study(with_barrier, without):
-    values = np.array([[[without + o for o in OFFSETS], [with_barrier + o for o in OFFSETS]]])
+def _study(with_barrier, without, offsets=OFFSETS):
+    values = np.array([[[without + o for o in offsets], [with_barrier + o for o in offsets]]])
     return xr.Dataset({"max_scour_depth": (("apron_length", "barrier_height", "realization"),
                                            values, {"units": "m"})},
                       coords={"apron_length": [0.5], "barrier_height": [0.0, 0.025],
@@ -20,21 +21,23 @@ def _study(with_barrier, without):
 
 
 def _effects():
-    studies = {"reference": _study(0.020, 0.030), "deeper": _study(0.026, 0.030),
+    studies = {"reference": _study(0.020, 0.030), "deeper": _study(0.026, 0.030, SHUFFLED),
                "same": _study(0.0202, 0.0301)}
     return one_at_a_time_effects(studies, {"deeper": ["sediment.x=1"]}, dp=0.0125)
 
 
 def test_an_effect_is_the_variant_minus_the_reference_with_its_verdict():
-    """+6 mm on the barrier case (different, its Welch interval by hand: the difference
-    of two samples of sd 0.1 mm, K = 3: +-t(0.975, 4) 0.1 sqrt(2/3) mm), 0 on the case
-    without; 0.2 / 0.1 mm off with that spread is equivalent within 2 mm."""
+    """Paired by realization (one seed each): +6 mm on the barrier case, the pairs'
+    differences 6 + (0.2, -0.1, -0.1) mm, so its interval is +-t(0.975, 2) s / sqrt(3)
+    with s = sqrt(0.03) mm (by hand: 0.430 mm), different; on the case without, the
+    differences (0.2, -0.1, -0.1) mm: not resolved against 0 and inside +-2 mm
+    (equivalent); a variant off by 0.2 / 0.1 mm in every pair: equivalent."""
     from scipy import stats
 
     table = _effects()
     deeper = table[table.variant == "deeper"].set_index("barrier_height")
     assert deeper.loc[0.025, "effect"] == pytest.approx(6.0, abs=1e-9)
-    half = stats.t.ppf(0.975, 4) * 0.1 * np.sqrt(2 / 3)
+    half = stats.t.ppf(0.975, 2) * np.sqrt(0.03) / np.sqrt(3)
     assert deeper.loc[0.025, "ci_high"] - 6.0 == pytest.approx(half, rel=1e-9)
     assert deeper.loc[0.025, "verdict"] == "different"
     assert deeper.loc[0.0, "effect"] == pytest.approx(0.0, abs=1e-9)

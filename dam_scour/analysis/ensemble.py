@@ -163,6 +163,31 @@ def compare(a, b, design_margin, confidence=0.95):
     return NOT_RESOLVED
 
 
+def paired_interval(a, b, confidence=0.95):
+    """mean(a - b) and its Student-t interval over pairs (a[i], b[i]) that share a seed:
+    a closure variant against the reference, realization by realization. Pairs with a
+    NaN are dropped; NaN ends with fewer than two pairs."""
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    d = d[np.isfinite(d)]
+    if d.size < 2:
+        return (float(d.mean()) if d.size else np.nan), np.nan, np.nan
+    half = stats.t.ppf(0.5 + 0.5 * confidence, d.size - 1) * d.std(ddof=1) / np.sqrt(d.size)
+    return float(d.mean()), float(d.mean() - half), float(d.mean() + half)
+
+
+def compare_paired(a, b, design_margin, confidence=0.95):
+    """compare() for paired samples (paired_interval): equivalent where the 2 confidence
+    - 1 interval lies inside +-design_margin, different where the confidence interval
+    excludes zero, else not resolved."""
+    _, elo, ehi = paired_interval(a, b, 2.0 * confidence - 1.0)
+    if np.isfinite(elo) and np.isfinite(ehi) and -design_margin < elo and ehi < design_margin:
+        return EQUIVALENT
+    _, lo, hi = paired_interval(a, b, confidence)
+    if np.isfinite(lo) and np.isfinite(hi) and (lo > 0.0 or hi < 0.0):
+        return DIFFERENT
+    return NOT_RESOLVED
+
+
 def welch_interval(a, b, confidence=0.95):
     """mean(a) - mean(b) and its Welch t-interval (NaN ends where either sample has
     fewer than two values)."""

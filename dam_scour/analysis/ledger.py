@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 
 from dam_scour.analysis.database import figure_of_merit
-from dam_scour.analysis.ensemble import case_samples, compare, welch_interval
+from dam_scour.analysis.ensemble import compare_paired, paired_interval
 from dam_scour.case import case_label
 
 COLUMNS = ["variant", "settings", "apron_length", "barrier_height", "case", "dp",
@@ -22,27 +22,41 @@ def one_at_a_time_effects(studies: dict, settings: dict, name="max_scour_depth",
                           dp=None) -> pd.DataFrame:
     """studies: {variant: study dataset of the effect cases}, the reference first.
     One row per variant and case: the variant's ensemble mean minus the reference's
-    (mm), its Welch interval at `confidence`, and the verdict of ensemble.compare
-    (different / equivalent within +-design_margin / not resolved)."""
+    (mm), with its interval at `confidence` and the verdict (different / equivalent
+    within +-design_margin / not resolved). Realization r of a variant has the seed of
+    the reference's realization r, so the two are compared pair by pair
+    (ensemble.paired_interval): what the seed puts into both cancels."""
     names = list(studies)
-    reference = case_samples(figure_of_merit(studies[names[0]], name, instant))
+    reference = _by_realization(studies[names[0]], name, instant)
     rows = []
     for variant in names[1:]:
-        samples = case_samples(figure_of_merit(studies[variant], name, instant))
+        samples = _by_realization(studies[variant], name, instant)
         for key in sorted(reference, key=lambda k: (k[0], -k[1])):
             if key not in samples:
                 continue
-            a, b = samples[key], reference[key]
-            d, lo, hi = welch_interval(a, b, confidence)
+            common = sorted(set(samples[key]) & set(reference[key]))
+            a = np.array([samples[key][r] for r in common])
+            b = np.array([reference[key][r] for r in common])
+            d, lo, hi = paired_interval(a, b, confidence)
             rows.append({"variant": variant, "settings": "; ".join(settings.get(variant, [])),
                          "apron_length": key[0], "barrier_height": key[1],
                          "case": case_label(*key), "dp": dp,
-                         "realizations": min(a.size, b.size),
-                         "reference_mean": 1000.0 * b.mean(), "mean": 1000.0 * a.mean(),
+                         "realizations": int(np.isfinite(a - b).sum()),
+                         "reference_mean": 1000.0 * np.nanmean(b),
+                         "mean": 1000.0 * np.nanmean(a),
                          "effect": 1000.0 * d, "ci_low": 1000.0 * lo,
                          "ci_high": 1000.0 * hi,
-                         "verdict": compare(a, b, design_margin, confidence)})
+                         "verdict": compare_paired(a, b, design_margin, confidence)})
     return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def _by_realization(ds, name, instant):
+    """{(L, H): {realization: value}} of the figure of merit (NaN kept: pairs drop it)."""
+    values = figure_of_merit(ds, name, instant)
+    return {(float(L), float(H)): {int(r): float(values.sel(apron_length=L, barrier_height=H,
+                                                             realization=r))
+                                   for r in values.realization.values}
+            for L in values.apron_length.values for H in values.barrier_height.values}
 
 
 # a cell of the ledger's template: {{effect: variant_a, variant_b}}
