@@ -52,13 +52,6 @@ animation: {case: [500, 25], realization: 0, frame_interval: 0.02, fps: 15}
 resources:
   mem_mb: 1000
   runtime_min_per_case: 30
-# Speed against accuracy (snakemake --cores 2 convergence): a resolution ladder of two
-# cases, and the time-step (CFL) and sound-speed (coefsound) knobs at one dp. dp must
-# keep the geometry on the lattice (0.1 m bed, 25 mm barrier: dp = 25 mm / k); levels
-# with a barrier under two particles are skipped. The GCI is taken over the three
-# finest levels, 12.5 / 8.33 / 5 mm (ratios 1.5 and 1.67): it divides their difference
-# by r^p - 1, so close levels (6.25 / 5 mm, r = 1.25) amplify the realizations' noise
-# (docs/uncertainty.md).
 answer_with_closures: false         # answer.md leads with the claims under every closure
 # snakemake --cores 2 closures: the grid under each closure variant of the sediment model
 # (docs/closures.md), with the study's K and seeds; the first variant is the reference
@@ -115,6 +108,13 @@ closures:
     suspension_fraction_high: [sediment.suspension_fraction=0.4]
     released_mu0_half: [sediment.released_mu0_factor=25]
     released_mu0_twice: [sediment.released_mu0_factor=100]
+# Speed against accuracy (snakemake --cores 2 convergence): a resolution ladder of two
+# cases, and the time-step (CFL) and sound-speed (coefsound) knobs at one dp. dp must
+# keep the geometry on the lattice (0.1 m bed, 25 mm barrier: dp = 25 mm / k); levels
+# with a barrier under two particles are skipped. The GCI is taken over the three
+# finest levels, 12.5 / 8.33 / 5 mm (ratios 1.5 and 1.67): it divides their difference
+# by r^p - 1, so close levels (6.25 / 5 mm, r = 1.25) amplify the realizations' noise
+# (docs/uncertainty.md).
 convergence:
   cases: [[500, 25], [500, 0]]        # [apron length, barrier height] in mm
   realizations: 3                     # K per level: the ensemble spread beside the GCI
