@@ -155,9 +155,15 @@ def compare(a, b, design_margin, confidence=0.95):
     one-sided tests put mean(a) - mean(b) inside +-design_margin, 'different' where its
     confidence interval excludes zero, else 'not resolved'. A difference both resolved
     and inside the margin is equivalent: for a design it is too small to matter."""
-    if equivalent(a, b, design_margin, confidence):
+    return _standing(welch_interval, a, b, design_margin, confidence)
+
+
+def _standing(interval, a, b, design_margin, confidence):
+    """compare()'s verdict from an interval function (Welch's or the paired one)."""
+    _, elo, ehi = interval(a, b, 2.0 * confidence - 1.0)
+    if np.isfinite(elo) and np.isfinite(ehi) and -design_margin < elo and ehi < design_margin:
         return EQUIVALENT
-    _, lo, hi = welch_interval(a, b, confidence)
+    _, lo, hi = interval(a, b, confidence)
     if np.isfinite(lo) and np.isfinite(hi) and (lo > 0.0 or hi < 0.0):
         return DIFFERENT
     return NOT_RESOLVED
@@ -176,16 +182,8 @@ def paired_interval(a, b, confidence=0.95):
 
 
 def compare_paired(a, b, design_margin, confidence=0.95):
-    """compare() for paired samples (paired_interval): equivalent where the 2 confidence
-    - 1 interval lies inside +-design_margin, different where the confidence interval
-    excludes zero, else not resolved."""
-    _, elo, ehi = paired_interval(a, b, 2.0 * confidence - 1.0)
-    if np.isfinite(elo) and np.isfinite(ehi) and -design_margin < elo and ehi < design_margin:
-        return EQUIVALENT
-    _, lo, hi = paired_interval(a, b, confidence)
-    if np.isfinite(lo) and np.isfinite(hi) and (lo > 0.0 or hi < 0.0):
-        return DIFFERENT
-    return NOT_RESOLVED
+    """compare() for samples paired by seed (paired_interval)."""
+    return _standing(paired_interval, a, b, design_margin, confidence)
 
 
 def welch_interval(a, b, confidence=0.95):
