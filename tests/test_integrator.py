@@ -13,7 +13,8 @@ from dam_scour.scene import Scene
 C0 = 20.0  # m/s: the droplet's sound speed (breathing period ~ size / c0)
 
 
-def droplet(update, cfl, size=0.06, dp=0.01, compression=0.02, integrator="symplectic"):
+def droplet(update, cfl, size=0.06, dp=0.01, compression=0.02, integrator="symplectic",
+            pair_fields="float32"):
     """A square water droplet in free space (no gravity, no viscosity of any kind, no
     density diffusion, no SPS), released compressed by `compression`: nothing damps its
     breathing, and the SPH equations conserve kinetic + elastic energy exactly in time."""
@@ -23,7 +24,8 @@ def droplet(update, cfl, size=0.06, dp=0.01, compression=0.02, integrator="sympl
            "resolution": {"dp": dp}, "time": {"t_end": 1.0},
            "physics": {"gravity": 0.0, "sound_speed": C0, "density_diffusion": "none",
                        "viscosity": "artificial", "alpha": 0.0, "sps": False,
-                       "cfl": cfl, "density_update": update, "integrator": integrator}}
+                       "cfl": cfl, "density_update": update, "integrator": integrator,
+                       "pair_fields": pair_fields}}
     sim = Simulation(Scene(raw, "droplet"))
     p, m = sim.p, sim.model
     p.rho[p.is_fluid] = m.rho0[0] * (1.0 + compression)
@@ -86,11 +88,19 @@ def test_midpoint_density_update_feeds_the_breathing(cfl, least_gain):
     assert drift(breathe("midpoint", cfl)) > least_gain
 
 
-def test_continuity_change_is_the_continuity_of_the_velocity_change():
+@pytest.mark.parametrize("pair_fields", ["float64", "float32"])
+def test_continuity_change_is_the_continuity_of_the_velocity_change(pair_fields):
     """The corrector's extra pass adds rho_a sum_b V_b (w_a - w_b) . grad W: the density
     rate of velocities u + w less that of u, at the same positions and densities (the
-    continuity term is linear in the velocities; delta-SPH does not see them)."""
-    sim = droplet("trapezoid", 0.3, size=0.2, compression=0.0)
+    continuity term is linear in the velocities; delta-SPH does not see them).
+
+    With float64 records the identity holds to the sums' round-off (1e-9 of the change).
+    With float32 records the evaluations see u and u + w rounded to float32 (2^-24 of
+    each, independently), which the pass, given w exactly, cannot reproduce: each
+    neighbour's term then differs by up to 2^-24 of its size, so the tolerance is 2^-24
+    of the sum of the terms' sizes, bounded by the ~20 neighbours times the largest
+    rate."""
+    sim = droplet("trapezoid", 0.3, size=0.2, compression=0.0, pair_fields=pair_fields)
     sim.sort()
     p = sim.p
     rng = np.random.default_rng(7)
@@ -112,18 +122,31 @@ def test_continuity_change_is_the_continuity_of_the_velocity_change():
                       sim.neighbours.count, sim.grid, sim.model.forces, corrected)
     scale = np.abs(after - before).max()
     assert scale > 0.0
-    np.testing.assert_allclose(corrected, after, rtol=0, atol=1e-9 * scale)
+    if pair_fields == "float64":
+        atol = 1e-9 * scale
+    else:
+        atol = 2.0 ** -24 * sim.neighbours.count.max() * np.abs(after).max()
+        assert atol < 1e-3 * scale  # the companion: the pass still carries the change
+    np.testing.assert_allclose(corrected, after, rtol=0, atol=atol)
 
 
-def test_leapfrog_evaluates_once_a_step_and_conserves_momentum():
+@pytest.mark.parametrize("pair_fields", ["float64", "float32"])
+def test_leapfrog_evaluates_once_a_step_and_conserves_momentum(pair_fields):
     """The leapfrog makes one force evaluation a step (plus one of the start; the
     Symplectic step makes two), and a droplet drifting at 0.5 m/s while it breathes
     keeps its momentum (pair forces are antisymmetric, and every particle gets the same
     kicks: to round-off, 1e-12 of m u) and its centre of mass moves at that speed (to
-    1e-9 m: round-off over the ~300 steps)."""
+    1e-9 m: round-off over the ~300 steps).
+
+    With float32 records (physics.pair_fields) a pair's two sides use V and rho rounded
+    to float32 (2^-24) independently, so the antisymmetry holds to that rounding, not to
+    float64's: the momentum is then asked to stay within 2^-24 of m u, the precision at
+    which the record holds every neighbour's velocity (the asymmetry adds no momentum the
+    record could resolve); the centre of mass moves with it to 2^-24 of its 25 mm drift."""
     sims = {}
+    tol = 1e-12 if pair_fields == "float64" else 2.0 ** -24
     for integrator in ("symplectic", "leapfrog"):
-        sim = droplet("trapezoid", 0.4, integrator=integrator)
+        sim = droplet("trapezoid", 0.4, integrator=integrator, pair_fields=pair_fields)
         p = sim.p
         w = p.is_fluid
         p.vx[w] = 0.5
@@ -132,9 +155,10 @@ def test_leapfrog_evaluates_once_a_step_and_conserves_momentum():
         while sim.t < 0.05:
             sim.step()
         w = p.is_fluid  # the particles were reordered
-        assert abs(np.sum(p.mass[w] * p.vx[w]) / momentum - 1.0) < 1e-12
-        assert abs(np.sum(p.mass[w] * p.vz[w])) < 1e-12 * momentum
-        assert np.mean(p.x[w]) - x0 == pytest.approx(0.5 * sim.t, abs=1e-9)
+        assert abs(np.sum(p.mass[w] * p.vx[w]) / momentum - 1.0) < tol
+        assert abs(np.sum(p.mass[w] * p.vz[w])) < tol * momentum
+        assert np.mean(p.x[w]) - x0 == pytest.approx(0.5 * sim.t,
+                                                     abs=max(1e-9, tol * 0.5 * sim.t))
         sims[integrator] = sim
     assert sims["symplectic"].force_evaluations == 2 * sims["symplectic"].steps
     assert sims["leapfrog"].force_evaluations == sims["leapfrog"].steps + 1

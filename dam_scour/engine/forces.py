@@ -12,7 +12,13 @@ as the integer bits of a non-negative float, which order the same way), so LLVM 
 over 4 neighbours at a time (AVX2); what a neighbour contributes (its position, V_b, rho_b,
 p_b, tau_b/rho_b^2, the velocity and viscosity it shows) is written once per evaluation
 into one row of a record a particle (`gather_fields`), so a pair reads one place in
-memory, not twelve arrays. docs/performance.md has what each of these choices gained.
+memory, not twelve arrays. The record is float32 by default (physics.pair_fields): a
+pair reads half the bytes, and its terms are still computed and summed in float64, with
+a's own position, density and pressure read from its own row, so that both sides of a
+pair see the same rounded values and its geometry is exact for them. The rounding,
+2^-24 of each field (about 3e-5 dp of a position in the study's tank), is 30 times below
+the realizations' 1e-3 dp perturbation. docs/performance.md has what each of these
+choices gained.
 
 Viscous term (choice (i) of docs/model.md section 4, the Morris / Lo & Shao operator):
     sum_b m_b (mu_a + mu_b) / (rho_a rho_b) * (r_ab . grad W) / (r^2 + eta^2) * u_ab,
@@ -97,8 +103,8 @@ def bits_float(typingctx, bits):
 def pair_geometry(xa, za, xb, zb, period, inv_period, inv_h, support2):
     """(dx, dz, r^2, q, t = 1 - q/2) of a listed pair; t = 0 outside the support (the list
     holds a skin beyond 2h) and for a pair on one spot, which then contributes nothing."""
-    dx = min_image(xa - xb, period, inv_period)
-    dz = za - zb
+    dx = min_image(float(xa) - xb, period, inv_period)  # exact for float32 records
+    dz = float(za) - zb
     r2 = dx * dx + dz * dz
     q = math.sqrt(r2) * inv_h
     t = 1.0 - 0.5 * q
@@ -174,14 +180,16 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid
     g_abs = abs(prm.gravity_z)
     hydrostatic = 1.0 if prm.hydrostatic_correction else 0.0
     for a in prange(n):
-        xa = x[a]
-        za = z[a]
+        own = shown[a]
+        # a's position, and below its density and pressure, as its neighbours see them
+        # (rounded alike on both sides of a pair when the record is float32)
+        xa = float(own[SHOWN_X])
+        za = float(own[SHOWN_Z])
         vxa = vx[a]
         vza = vz[a]
         rhoa = rho[a]
         m = count[a]
         cont = 0.0
-        own = shown[a]
         if own[SHOWN_KIND] < 0.0:
             # a boundary particle evolves its density and gathers the fluid velocity
             # around it for the no-slip ghost velocity (its list holds fluid only)
@@ -212,21 +220,24 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid
             visc_signal[a] = 0.0
             cv[a] = 0.0
             continue
-        pa = press[a]
+        rhoa = float(own[SHOWN_RHO])
+        pa = float(own[SHOWN_PRESS])
+        vxa = float(own[SHOWN_VX])  # a fluid particle shows its own velocity
+        vza = float(own[SHOWN_VZ])
         ka = own[SHOWN_KIND]
         ph = int(ka)
         mua = mu[a]
         inv_rhoa = 1.0 / rhoa
-        txa = own[SHOWN_SXX]
-        txza = own[SHOWN_SXZ]
-        tza = own[SHOWN_SZZ]
+        txa = float(own[SHOWN_SXX])
+        txza = float(own[SHOWN_SXZ])
+        tza = float(own[SHOWN_SZZ])
         rho0a = rho0_phase[ph]
         # artificial viscosity is a water option; sediment always uses its rheology
         laminar_a = prm.laminar or ph != 0
         lam = 1.0 if laminar_a else 0.0
         av = 0.0 if laminar_a else prm.alpha_visc * prm.c0
         sed_a = prm.track_fraction and ph == prm.sediment_phase
-        cv_all = alpha * own[SHOWN_VOL]  # V_a W(0): c_v includes the particle itself
+        cv_all = alpha * float(own[SHOWN_VOL])  # V_a W(0): c_v includes the particle itself
         cv_sed = cv_all
         diff = 0.0
         fx = 0.0
@@ -316,8 +327,8 @@ def continuity_change(shown, wx, wz, table, count, grid, prm, drho):
     period = grid.period
     inv_period = grid.inv_period
     for a in prange(shown.shape[0]):
-        xa = shown[a, SHOWN_X]
-        za = shown[a, SHOWN_Z]
+        xa = float(shown[a, SHOWN_X])
+        za = float(shown[a, SHOWN_Z])
         wxa = wx[a]
         wza = wz[a]
         cont = 0.0
@@ -328,7 +339,7 @@ def continuity_change(shown, wx, wz, table, count, grid, prm, drho):
                                              inv_period, inv_h, support2)
             cont += nb[SHOWN_VOL] * fac0 * t * t * t * ((wxa - wx[b]) * dx
                                                         + (wza - wz[b]) * dz)
-        drho[a] += shown[a, SHOWN_RHO] * cont
+        drho[a] += float(shown[a, SHOWN_RHO]) * cont
 
 
 # columns of the record a particle shows its neighbours in the leapfrog's density pass
@@ -351,10 +362,10 @@ def half_step_density_rate(drift, diffusion, table, count, grid, prm, out):
     inv_period = grid.inv_period
     for a in prange(drift.shape[0]):
         own = drift[a]
-        xa = own[DRIFT_X]
-        za = own[DRIFT_Z]
-        uxa = own[DRIFT_VX]
-        uza = own[DRIFT_VZ]
+        xa = float(own[DRIFT_X])
+        za = float(own[DRIFT_Z])
+        uxa = float(own[DRIFT_VX])
+        uza = float(own[DRIFT_VZ])
         cont = 0.0
         for k in range(count[a]):
             nb = drift[table[a, k]]
@@ -362,7 +373,7 @@ def half_step_density_rate(drift, diffusion, table, count, grid, prm, out):
                                              inv_period, inv_h, support2)
             cont += nb[DRIFT_VOL] * fac0 * t * t * t * ((uxa - nb[DRIFT_VX]) * dx
                                                         + (uza - nb[DRIFT_VZ]) * dz)
-        out[a] = own[DRIFT_RHO] * cont + diffusion[a]
+        out[a] = float(own[DRIFT_RHO]) * cont + diffusion[a]
 
 
 @njit(parallel=True, cache=True)

@@ -52,9 +52,10 @@ class Particles:
         for name in WORK:
             setattr(self, name, np.zeros(n))
         # what each particle shows its neighbours in one force evaluation, a row each
-        # (forces.gather_fields)
-        self.shown = np.zeros((n, SHOWN_FIELDS))
-        self.drift = np.zeros((n, DRIFT_FIELDS))  # the same for the leapfrog's density pass
+        # (forces.gather_fields), in physics.pair_fields precision
+        self.shown = np.zeros((n, SHOWN_FIELDS), model.pair_fields)
+        # the same for the leapfrog's density pass
+        self.drift = np.zeros((n, DRIFT_FIELDS), model.pair_fields)
         self._spare = {}  # the buffers `reorder` permutes into
 
     def reorder(self, order):

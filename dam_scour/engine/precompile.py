@@ -18,13 +18,25 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+from numba import types
+from numba.np import numpy_support
 
 log = logging.getLogger(__name__)
 
 WARM_UP_STEPS = 2  # the steps that call every reassociating kernel once
 
 
-def reassociating_kernels(model):
+class Kernels(NamedTuple):
+    """The fastmath kernels a scene's time loop calls, and the dtype of the record
+    (physics.pair_fields) they are called with: one cache entry each per dtype."""
+    functions: list
+    record_dtype: str
+
+
+def reassociating_kernels(model) -> Kernels:
     """The fastmath kernels a scene's time loop calls (engine/forces.py)."""
     from dam_scour.engine import forces
 
@@ -33,13 +45,22 @@ def reassociating_kernels(model):
         kernels.append(forces.half_step_density_rate)
     elif model.trapezoid_density:
         kernels.append(forces.continuity_change)
-    return kernels
+    return Kernels(kernels, model.pair_fields)
 
 
-def in_cache(kernels) -> bool:
-    """Every kernel has an entry in Numba's cache for its present source."""
+def _has_entry(kernel, record) -> bool:
+    """An entry of the kernel in Numba's cache, for its present source, whose signature
+    takes a 2-D record of the given element type."""
+    return any(any(isinstance(t, types.Array) and t.ndim == 2 and t.dtype == record
+                   for t in signature)
+               for signature, *_ in kernel._cache._cache_file._load_index())
+
+
+def in_cache(kernels: Kernels) -> bool:
+    """Every kernel has an entry in Numba's cache for its present source and record."""
+    record = numpy_support.from_dtype(np.dtype(kernels.record_dtype))
     try:
-        return all(k._cache._cache_file._load_index() for k in kernels)
+        return all(_has_entry(k, record) for k in kernels.functions)
     except AttributeError:  # caching off (NUMBA_DISABLE_JIT, no cache): nothing to load
         return True
 
