@@ -57,7 +57,7 @@ def main():
     for dtype, w in walls.items():
         print(f"{dtype.__name__}: median {statistics.median(w):.3f} s a block, "
               f"all {[round(x, 3) for x in w]}")
-    ratios = [a / b for a, b in zip(walls[np.float64], walls[np.float32])]
+    ratios = [a / b for a, b in zip(walls[np.float64], walls[np.float32], strict=True)]
     print(f"float64 / float32: median {statistics.median(ratios):.2f}, "
           f"range {min(ratios):.2f} to {max(ratios):.2f}")
 

@@ -237,8 +237,10 @@ def recommended_statement(best) -> str:
     label = case_label(rec["apron_length"], rec["barrier_height"])
     least = case_label(best["apron_length"], best["barrier_height"])
     if rec["standing"] == "the least mean":
-        return (f"recommended: {label}, the least mean; none of the "
-                f"{rec['candidates'] - 1} case(s) as good costs less")
+        others = rec["candidates"] - 1
+        return (f"recommended: {label}, the least mean; " +
+                (f"none of the {others} case(s) as good costs less" if others
+                 else "no other case is as good"))
     units = "mm" if best["figure_of_merit"].endswith(("depth", "height")) else ""
     scale = 1000.0 if units else 1.0
     lo, hi = rec["difference_ci"]
@@ -293,7 +295,7 @@ def _ranking_statement(best) -> str:
     others = len(best["indistinguishable"]) - 1
     if others == 0:
         return (f"not resolved: {label} has the least ensemble mean and differs from every "
-                f"other case at {pct}, but is the least in only "
+                f"other case at {pct} (each pair alone), but is the least in only "
                 f"{best['probability'] * 100:.0f} % of "
                 f"the draws of the case means ({pct} needed)")
     return (f"not resolved: {label} has the least ensemble mean, but {others} other "
