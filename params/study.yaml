@@ -33,7 +33,7 @@ claims: {peak_time: 1.2, time_band: 0.2}   # s; "maximum scour near 1.2 s" means
 # snakemake --cores 2 resolve (docs/uncertainty.md): rounds of `step` more realizations
 # for the cases not yet different from or equivalent to the least, each case up to
 # max_realizations, while the added runs' core-hours stay within budget_core_h (about
-# 60 runs of the default study's dp per core-hour on this machine); the recommended
+# 50 runs of the default study's dp per core-hour on the 2-core CI machine); the recommended
 # design of every round by `cost`
 resolve: {budget_core_h: 1.0, max_realizations: 9, step: 2}
 # snakemake --cores 2 refine: heights half way between the grid's up to this, and the
