@@ -14,7 +14,7 @@ C0 = 20.0  # m/s: the droplet's sound speed (breathing period ~ size / c0)
 
 
 def droplet(update, cfl, size=0.06, dp=0.01, compression=0.02, integrator="symplectic",
-            pair_fields="float32"):
+            pair_fields="float64"):
     """A square water droplet in free space (no gravity, no viscosity of any kind, no
     density diffusion, no SPS), released compressed by `compression`: nothing damps its
     breathing, and the SPH equations conserve kinetic + elastic energy exactly in time."""

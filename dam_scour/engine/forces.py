@@ -12,8 +12,8 @@ as the integer bits of a non-negative float, which order the same way), so LLVM 
 over 4 neighbours at a time (AVX2); what a neighbour contributes (its position, V_b, rho_b,
 p_b, tau_b/rho_b^2, the velocity and viscosity it shows) is written once per evaluation
 into one row of a record a particle (`gather_fields`), so a pair reads one place in
-memory, not twelve arrays. The record is float32 by default (physics.pair_fields): a
-pair reads half the bytes, and its terms are still computed and summed in float64, with
+memory, not twelve arrays. The record may be float32 (physics.pair_fields): a pair
+then reads half the bytes, and its terms are still computed and summed in float64, with
 a's own position, density and pressure read from its own row, so that both sides of a
 pair see the same rounded values and its geometry is exact for them. The rounding,
 2^-24 of each field (about 3e-5 dp of a position in the study's tank), is 30 times below

@@ -73,7 +73,7 @@ PHYSICS = {
     "neighbour_skin": _nonneg(0.3, hi=2.0),
     # the precision of the fields a particle shows its neighbours in the pair sums
     # (engine/forces.py); the sums are computed and accumulated in float64 either way
-    "pair_fields": Param("choice", "float32", choices=("float32", "float64")),
+    "pair_fields": Param("choice", "float64", choices=("float64", "float32")),
 }
 
 SCHEMA = {
