@@ -167,8 +167,8 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid
     acceleration, velocity gradient, max_b |h u_ab.r_ab/(r^2+eta^2)| (for the time step)
     of every particle, the no-slip ghost velocity of every boundary particle and the
     sediment volume fraction c_v = sum_sed V_b W_ab / sum_fluid V_b W_ab of sediment.
-    A particle's own values come from its arrays, a neighbour's from its row of `shown`
-    (gather_fields)."""
+    A fluid particle's own values and its neighbours' come from their rows of `shown`
+    (gather_fields); a boundary particle's own velocity and density from its arrays."""
     n = x.shape[0]
     h = prm.h
     alpha = prm.alpha
@@ -185,14 +185,15 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid
         # (rounded alike on both sides of a pair when the record is float32)
         xa = float(own[SHOWN_X])
         za = float(own[SHOWN_Z])
-        vxa = vx[a]
-        vza = vz[a]
-        rhoa = rho[a]
         m = count[a]
         cont = 0.0
         if own[SHOWN_KIND] < 0.0:
             # a boundary particle evolves its density and gathers the fluid velocity
-            # around it for the no-slip ghost velocity (its list holds fluid only)
+            # around it for the no-slip ghost velocity (its list holds fluid only); its
+            # row shows the ghost velocity, so its own comes from the arrays
+            vxa = vx[a]
+            vza = vz[a]
+            rhoa = rho[a]
             w_sum = 0.0
             wu_sum = 0.0
             ww_sum = 0.0
