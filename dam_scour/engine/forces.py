@@ -167,8 +167,9 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid
     acceleration, velocity gradient, max_b |h u_ab.r_ab/(r^2+eta^2)| (for the time step)
     of every particle, the no-slip ghost velocity of every boundary particle and the
     sediment volume fraction c_v = sum_sed V_b W_ab / sum_fluid V_b W_ab of sediment.
-    A fluid particle's own values and its neighbours' come from their rows of `shown`
-    (gather_fields); a boundary particle's own velocity and density from its arrays."""
+    A neighbour's values come from its row of `shown` (gather_fields); so do a fluid
+    particle's own, but for its viscosity mu[a] (its row shows -1 while it is held); a
+    boundary particle's own velocity and density come from the arrays."""
     n = x.shape[0]
     h = prm.h
     alpha = prm.alpha
