@@ -24,6 +24,11 @@ equivalence_margin: 0.0005
 # m; two cases are equivalent when the 90 % interval of their difference lies within
 # +- this (docs/uncertainty.md)
 design_margin: 0.002
+# a design is as good as the best when it is within design_margin of the best with at
+# least this probability (the recommended design, the design region; docs/uncertainty.md)
+design_probability: 0.9
+# the response surface S(L, H) over the design space from every run (docs/uncertainty.md)
+surface: {method: gp, points: [41, 41], draws: 2000, seed: 0}
 # the cost of a design, by which the recommended case is the cheapest good one
 # (docs/uncertainty.md): per metre of apron plus per metre of barrier height; these
 # weights are the cross-section (m2) the study scene builds, the apron a floor block
@@ -36,9 +41,11 @@ claims: {peak_time: 1.2, time_band: 0.2}   # s; "maximum scour near 1.2 s" means
 # 50 runs of the default study's dp per core-hour on the 2-core CI machine); the recommended
 # design of every round by `cost`
 resolve: {budget_core_h: 1.0, max_realizations: 9, step: 2}
-# snakemake --cores 2 refine: heights half way between the grid's up to this, and the
-# apron length half way between the two best cases' (solver/refinement.py)
-refine: {max_height_mm: 50}
+# snakemake --cores 2 refine: mode surface adds `cases` where the response surface knows
+# least whether they are in the design region; mode midpoints adds heights half way
+# between the grid's up to max_height_mm and the apron length half way between the two
+# best cases' (dam_scour/analysis/refinement.py)
+refine: {mode: surface, cases: 2, max_height_mm: 50}
 profile_time: 1.8                    # s; Fig 7 bed profiles (before the reflected wave)
 snapshot_times: [1.2, 1.8]           # s; Fig 5/6 snapshots
 threads_per_case: 1

@@ -17,7 +17,7 @@ import pytest
 import xarray as xr
 import yaml
 from conftest import ROOT
-from helpers import check_cf
+from helpers import cf_errors, check_cf
 
 import dam_scour
 from dam_scour.output import run_parameters
@@ -169,15 +169,48 @@ def test_optimum_is_the_least_ensemble_mean(finished):
     else:
         assert best["ratio_L_over_H"] is None
     # the recommended design: the cheapest, by the cost rule worked by hand here, of the
-    # least, the cases not distinguishable from it and those equivalent to it
+    # least, the cases equivalent to it and those within the design margin of the best
+    # with probability design_probability or more
     rule = best["cost_rule"]
     assert rule == {"per_m_apron": 0.1, "per_m_barrier_height": 0.1, "units": "m2"}
-    good = same | {(c["apron_length"], c["barrier_height"])
-                   for c in best["equivalent_to_least"]}
+    good = {(best["apron_length"], best["barrier_height"])} | {
+        (c["apron_length"], c["barrier_height"]) for c in best["equivalent_to_least"]} | {
+        (c["apron_length"], c["barrier_height"]) for c in best["probability_within_margin"]
+        if c["probability"] >= best["design_probability"]}
     rec = best["recommended"]
     assert (rec["apron_length"], rec["barrier_height"]) in good
     assert rec["cost"] == pytest.approx(min(0.1 * a + 0.1 * b for a, b in good))
     assert rec["candidates"] == len(good) and "recommended:" in best["statement"]
+
+
+def test_the_surface_is_fitted_to_the_study(finished):
+    """optimum.json's surface: the least point and L/H inside the grid's box with their
+    intervals around them, a probability per grid cell summing to one, the case checks
+    of every case; results/surface.nc on its fine grid, CF-clean, whose least mean is
+    optimum.json's point and whose draws give its interval."""
+    best = json.loads((finished / "results" / "optimum.json").read_text())
+    s = best["surface"]
+    assert 0.25 <= s["apron_length"] <= 0.5 and 0.0 <= s["barrier_height"] <= 0.05
+    lo, hi = s["apron_length_ci"]
+    assert 0.25 <= lo <= s["apron_length"] <= hi <= 0.5
+    assert sum(c["probability"] for c in s["probability_optimum_in_cell"]) == \
+        pytest.approx(1.0)
+    assert len(s["case_checks"]["cases"]) == 4 and s["noise_dof"] == 4  # 4 cases x (2 - 1)
+    assert "response surface" in s["statement"] and s["recommended"]["cost"] >= 0
+    path = finished / "results" / "surface.nc"
+    assert not cf_errors(path)
+    with xr.open_dataset(path) as surface:
+        mean = surface.max_scour_depth_surface_mean
+        k = np.unravel_index(int(np.argmin(mean.values)), mean.shape)
+        assert float(surface.apron_length[k[0]]) == pytest.approx(s["apron_length"])
+        assert float(surface.barrier_height[k[1]]) == pytest.approx(s["barrier_height"])
+        draws = surface.optimum_apron_length.values
+        assert np.quantile(draws, 0.025, method="inverted_cdf") == pytest.approx(lo)
+        assert surface.sizes["draw"] == best["surface"]["draws"]
+    page = (finished / "results" / "answer.md").read_text()
+    assert page.index("## The optimal design from the response surface") < \
+        page.index("## The optimum")
+    assert s["statement"] in page
 
 
 def test_catalogue_has_one_row_per_run(finished):
@@ -332,11 +365,13 @@ def test_convergence_target_on_a_tiny_ladder(finished):
 
 
 def test_refine_adds_cases_between_the_best(finished):
-    """`snakemake refine` on the test study (L = 250, 500 mm; H = 0, 50 mm at dp = 25 mm):
-    the apron length half way, 375 mm, is added at both heights (25 mm would be one
-    particle), run with the same K = 2, and gathered with the grid's cases as ordinary
-    rows of a study database with its own optimum."""
-    r = snakemake(finished, "refine", "--cores", "2", *TEST_CONFIG)
+    """`snakemake refine` in mode midpoints on the test study (L = 250, 500 mm; H = 0,
+    50 mm at dp = 25 mm): the apron length half way, 375 mm, is added at both heights
+    (25 mm would be one particle), run with the same K = 2, and gathered with the grid's
+    cases as ordinary rows of a study database with its own optimum."""
+    (finished / "midpoints.yaml").write_text(
+        "refine: {mode: midpoints, cases: 1, max_height_mm: 50}\n")
+    r = snakemake(finished, "refine", "--cores", "2", *TEST_CONFIG, "midpoints.yaml")
     assert r.returncode == 0, r.stderr[-3000:]
     res = finished / "results" / "refine"
     added = pd.read_csv(res / "cases.tsv", sep="\t")
@@ -350,6 +385,29 @@ def test_refine_adds_cases_between_the_best(finished):
                                   ds.max_scour_depth.sel(apron_length=[0.25, 0.5]).values)
     best = json.loads((res / "optimum.json").read_text())
     assert len(best["probability_least"]) == 6
+
+
+def test_refine_places_cases_by_the_surface(finished):
+    """`snakemake refine` in the test profile's mode surface with a budget of one case:
+    one lattice candidate off the grid, the one the base study's surface said was the
+    most uncertain member of the design region (placement.json, with its probability),
+    run with K = 2 and refitted: the refined surface has one case more."""
+    r = snakemake(finished, "refine", "--cores", "2", *TEST_CONFIG)
+    assert r.returncode == 0, r.stderr[-3000:]
+    res = finished / "results" / "refine"
+    placement = json.loads((res / "placement.json").read_text())
+    assert placement["mode"] == "surface" and len(placement["picks"]) == 1
+    pick = placement["picks"][0]
+    L_mm, H_mm = round(pick["apron_length"] * 1000), round(pick["barrier_height"] * 1000)
+    assert 250 < L_mm < 500 and L_mm % 25 == 0 and H_mm in (0, 50)
+    assert 0.0 < pick["misclassification"] <= 0.5
+    added = pd.read_csv(res / "cases.tsv", sep="\t")
+    assert added.values.tolist() == [[L_mm, H_mm]]
+    best = json.loads((res / "optimum.json").read_text())
+    assert len(best["surface"]["case_checks"]["cases"]) == 5
+    with xr.open_dataset(res / "study.nc") as ds:
+        assert np.isfinite(ds.max_scour_depth.sel(apron_length=L_mm / 1000,
+                                                  barrier_height=H_mm / 1000)).all()
 
 
 def test_nothing_to_redo_then_only_the_new_case(finished):

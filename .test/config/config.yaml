@@ -21,5 +21,7 @@ closures:  # two of the study's closures (the variants repeat params/study.yaml'
   effect_variants: [wong_parker, rest_speed_twice]
   one_at_a_time:  # one constant moved alone (the study's list is params/study.yaml's)
     rest_speed_twice: [sediment.rest_speed=0.01]
+# the surface's refinement with a budget of one case (tests/test_workflow.py)
+refine: {mode: surface, cases: 1, max_height_mm: 50}
 # a tiny budget: one or two rounds of the 2 x 2 grid's runs (each a few core-seconds)
 resolve: {budget_core_h: 0.004, max_realizations: 4, step: 1}

@@ -9,8 +9,10 @@ import math
 
 import pandas as pd
 import xarray as xr
+from scipy import stats
 
 from dam_scour.analysis.database import case_table, recommended_statement
+from dam_scour.analysis.numbers import interval, with_interval
 from dam_scour.case import case_label
 
 MM = 1000.0  # the page shows lengths in mm
@@ -46,13 +48,66 @@ def case_grid(table, best):
 
 
 def claims_table(claims):
+    """The claims with each effect and interval to the precision the interval supports."""
     lines = ["| claim | case | effect | interval | verdict |", "|---|---|---|---|---|"]
     for r in claims.itertuples():
-        interval = ("-" if pd.isna(r.ci_low) else f"{r.ci_low:g} to {r.ci_high:g}")
+        lo, hi = (None, None) if pd.isna(r.ci_low) else (float(r.ci_low), float(r.ci_high))
+        value = with_interval(float(r.value), lo, hi, default=2).split(" (")[0]
+        span = interval(lo, hi, default=2)
         if getattr(r, "test", "difference") == "equivalence":
-            interval += " (90 %, two one-sided tests)"
-        lines.append(f"| {r.claim} | {r.case} | {r.value:g} {r.units} | {interval} "
+            span += " (90 %, two one-sided tests)"
+        lines.append(f"| {r.claim} | {r.case} | {value} {r.units} | {span} "
                      f"| {r.verdict} |")
+    return lines
+
+
+def _design(L, H):
+    return case_label(L, H) + (f", L/H = {L / H:.0f}" if H > 0 else "")
+
+
+def surface_section(best):
+    """The optimal design and ratio from the response surface, with their intervals, and
+    the design region; first on the page (after the closures' section)."""
+    s = best.get("surface")
+    if s is None:
+        return []
+    pct = f"{s['confidence']:.0%}"
+    checks = s["case_checks"]
+    z = float(stats.norm.ppf(0.5 + 0.5 * s["confidence"]))
+    band = (s["value"] - z * s["value_std"], s["value"] + z * s["value_std"])
+    lines = ["## The optimal design from the response surface", "",
+             f"**{s['statement']}**", "",
+             f"- The surface: {s['method']} over every run ({s['kernel']}), the noise of a "
+             f"case mean from the realizations' spread ({s['noise_source']}, s = "
+             f"{_mm(s['noise_std'])} mm). How to read it: docs/uncertainty.md.",
+             f"- Its least point: {_design(s['apron_length'], s['barrier_height'])}, "
+             f"{with_interval(s['value'], *band, MM)} mm (mean and {pct} band);"
+             f" no barrier is the optimum in {s['probability_no_barrier']:.0%} of the "
+             f"posterior draws ({s['draws']}).",
+             "- The chance that the optimum lies in each grid case's cell: " + "; ".join(
+                 f"{case_label(c['apron_length'], c['barrier_height'])} "
+                 f"{c['probability']:.0%}" for c in sorted(
+                     s["probability_optimum_in_cell"], key=lambda c: -c["probability"])
+                 if c["probability"] >= 0.005) + "."]
+    rec = s.get("recommended")
+    if rec is not None:
+        where = "interpolated, between the grid cases" if rec["interpolated"] else "a grid case"
+        design = _design(rec["apron_length"], rec["barrier_height"])
+        lines.append(f"- Recommended by the surface: {design} ({where}): "
+                     f"{rec['standing']}; {rec['saving'] * 100:.0f} % less structure than "
+                     "the surface's least point.")
+    follows = ("passes within its own interval at every case" if checks["follows_the_cases"]
+               else "misses the interval of " + "; ".join(case_label(a, b) for a, b in
+                                                          checks["missed"])
+               + " (a jump it smooths away)")
+    loo = ("every left-out case within the surface's own uncertainty"
+           if checks["loo_consistent"] else "outside the surface's own uncertainty at "
+           + "; ".join(case_label(a, b) for a, b in checks["loo_outside"]))
+    lines += [f"- Against the cases ({pct} over all cases, |z| <= {checks['z_bound']:.2f}): "
+              f"the surface {follows}. Leaving one case out, it predicts the case with an "
+              f"error of {_mm(checks['rmse'])} mm (root mean square) against "
+              f"{_mm(checks['realizations_sem_rms'])} mm for a case mean's own standard "
+              f"error; {loo}.", ""]
     return lines
 
 
@@ -96,7 +151,14 @@ def robust_section(robust_csv, closure_optimum_json):
     for r in robust.itertuples():
         lines.append(f"| {r.claim} | {r.case} | **{r.robust}** | {r.holds} / {r.refuted} / "
                      f"{r.not_resolved} | {r.value_min:g} to {r.value_max:g} {r.units} |")
-    return lines + ["", f"Optimum: {best['statement']}.", ""]
+    lines += ["", f"Optimum: {best['statement']}.", ""]
+    surfaces = best.get("surface")
+    if surfaces:
+        lines += [f"Response surface under each closure: {surfaces['statement']}.", ""]
+        lines += [f"- {name}: {s['statement']}." for name, s in
+                  surfaces["per_closure"].items()]
+        lines.append("")
+    return lines
 
 
 def answer_page(study, optimum_json, claims_csv, catalogue_csv, name, instant=None,
@@ -125,14 +187,16 @@ def answer_page(study, optimum_json, claims_csv, catalogue_csv, name, instant=No
              "rewrites it. How to read it: README.md, docs/uncertainty.md.", ""]
     if robust_csv is not None:
         lines += robust_section(robust_csv, closure_optimum_json)
+    lines += surface_section(best)
     rec = best.get("recommended")
     if rec is not None:
         rule = best["cost_rule"]
-        lines += ["## The recommended design", "",
+        lines += ["## The recommended design of the grid", "",
                   f"**{recommended_statement(best)}**", "",
                   f"- The cheapest of the {rec['candidates']} case(s) that are the least, "
-                  "not distinguishable from it, or equivalent to it within the design "
-                  f"margin (+-{_mm(best['design_margin'])} mm), by the cost rule "
+                  "equivalent to it within the design margin "
+                  f"(+-{_mm(best['design_margin'])} mm), or within the margin of the best "
+                  f"with probability >= {best['design_probability']:g}, by the cost rule "
                   f"{rule['per_m_apron']:g} per m of apron + "
                   f"{rule['per_m_barrier_height']:g} per m of barrier height "
                   f"({rule.get('units', 'cost units')}): {rec['cost']:.4g} against "

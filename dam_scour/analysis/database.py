@@ -13,13 +13,17 @@ Short names: L = apron_length, H = barrier_height (0 = no barrier).
 import numpy as np
 import pandas as pd
 import xarray as xr
+from scipy import stats
 
 from dam_scour.analysis.ensemble import (
+    NOT_RESOLVED,
     case_samples,
+    compare,
     equivalence_interval,
     equivalent,
     indistinguishable,
     probability_least,
+    probability_within_margin,
     t_interval,
     welch_interval,
 )
@@ -147,7 +151,8 @@ def _ratio(L, H):
 
 
 def optimum(ds, name="max_scour_depth", instant=None, confidence=0.95, margin=0.0,
-            n_draws=10000, seed=0, design_margin=None, cost=None) -> dict:
+            n_draws=10000, seed=0, design_margin=None, cost=None,
+            design_probability=0.9) -> dict:
     """The least case by the ensemble mean of a figure of merit, with its confidence:
     the probability that each case is the least (ensemble.probability_least) and the
     cases not distinguishable from it at `confidence` (Welch's t-test) or closer to it
@@ -190,7 +195,13 @@ def optimum(ds, name="max_scour_depth", instant=None, confidence=0.95, margin=0.
         out["design_margin"] = design_margin
         out["equivalent_to_least"] = equivalent_cases(samples, (L, H), means, design_margin,
                                                       confidence)
-    if cost is not None:
+        out["design_probability"] = design_probability
+        within = probability_within_margin(samples, design_margin, n_draws, seed)
+        out["probability_within_margin"] = [
+            {"apron_length": a, "barrier_height": b, "ratio_L_over_H": _ratio(a, b),
+             "mean": means[(a, b)], "probability": p}
+            for (a, b), p in sorted(within.items(), key=lambda kv: means[kv[0]])]
+    if cost is not None and design_margin is not None:
         out["cost_rule"] = dict(cost)
         out["recommended"] = recommended_case(out, samples, cost, confidence)
     out["statement"] = optimum_statement(out)
@@ -206,28 +217,79 @@ def structure_cost(L, H, cost) -> float:
 
 def recommended_case(best, samples, cost, confidence=0.95) -> dict:
     """The smallest good design: the cheapest case (structure_cost) among the least-mean
-    case, those not distinguishable from it and those equivalent to it within the design
-    margin (a tie in cost goes to the smaller mean), with how it stands against the
-    least and what it saves."""
+    case, those equivalent to it within the design margin (two one-sided tests) and
+    those within the margin of the best with at least `design_probability` (from the
+    draws of the case means); a tie in cost goes to the smaller mean. A case that is only
+    "not distinguishable" is not good enough: the fewer the realizations, the more cases
+    are, and the cheaper the design would get. Where the least-mean case is the
+    cheapest good one, `to_settle` lists the cheaper cases with the realizations per
+    case that would settle each (different or equivalent) at the measured spread."""
     least = (best["apron_length"], best["barrier_height"])
+    margin, level = best["design_margin"], best["design_probability"]
     good = {least: "the least mean"}
-    for c in best["indistinguishable"]:
-        good.setdefault((c["apron_length"], c["barrier_height"]),
-                        f"not distinguishable from the least at {confidence * 100:g} %")
+    for c in best["probability_within_margin"]:
+        if c["probability"] is not None and c["probability"] >= level:
+            good.setdefault((c["apron_length"], c["barrier_height"]),
+                            f"within +-{margin * 1000:g} mm of the best with probability "
+                            f"{c['probability']:.2f} (>= {level:g})")
     for c in best.get("equivalent_to_least", []):
         # equivalence is the stronger statement: it bounds the loss by the margin
         good[(c["apron_length"], c["barrier_height"])] = (
-            f"equivalent to the least within +-{best['design_margin'] * 1000:g} mm")
+            f"equivalent to the least within +-{margin * 1000:g} mm")
     means = {k: float(v.mean()) for k, v in samples.items()}
     key = min(good, key=lambda k: (round(structure_cost(*k, cost), 12), means[k]))
     d, lo, hi = welch_interval(samples[key], samples[least], confidence)
     c_best, c_key = structure_cost(*least, cost), structure_cost(*key, cost)
-    return {"apron_length": key[0], "barrier_height": key[1],
-            "ratio_L_over_H": _ratio(*key), "mean": means[key], "standing": good[key],
-            "difference": float(d), "difference_ci": [_finite(lo), _finite(hi)],
-            "cost": c_key, "least_cost": c_best,
-            "saving": (c_best - c_key) / c_best if c_best > 0 else 0.0,
-            "candidates": len(good)}
+    out = {"apron_length": key[0], "barrier_height": key[1],
+           "ratio_L_over_H": _ratio(*key), "mean": means[key], "standing": good[key],
+           "difference": float(d), "difference_ci": [_finite(lo), _finite(hi)],
+           "cost": c_key, "least_cost": c_best,
+           "saving": (c_best - c_key) / c_best if c_best > 0 else 0.0,
+           "candidates": len(good), "to_settle": []}
+    if key == least:
+        spread = pooled_std(samples)
+        for other in sorted(samples, key=lambda k: structure_cost(*k, cost)):
+            if round(structure_cost(*other, cost), 12) >= round(c_best, 12) or compare(
+                    samples[other], samples[least], margin, confidence) != NOT_RESOLVED:
+                continue
+            out["to_settle"].append({
+                "apron_length": other[0], "barrier_height": other[1],
+                "difference": float(means[other] - means[least]),
+                "realizations": realizations_to_settle(
+                    means[other] - means[least], spread, margin, confidence,
+                    fewest=max(samples[other].size, samples[least].size) + 1)})
+    return out
+
+
+def pooled_std(samples) -> float:
+    """The realizations' standard deviation pooled over the cases (NaN with K = 1)."""
+    dof = sum(v.size - 1 for v in samples.values())
+    if dof <= 0:
+        return float("nan")
+    return float(np.sqrt(sum((v.size - 1) * v.var(ddof=1) for v in samples.values()
+                             if v.size > 1) / dof))
+
+
+def realizations_to_settle(difference, spread, margin, confidence=0.95, most=1000,
+                           fewest=2):
+    """The realizations K per case (both cases alike, from `fewest` on) at which a
+    difference of the measured size with the measured spread would be settled: the
+    (2 confidence - 1) interval inside +-margin (equivalent) or the confidence interval
+    clear of zero (different), as ensemble.compare judges; None when beyond `most` or no
+    spread is measured."""
+    d = abs(float(difference))
+    if not np.isfinite(spread) or not np.isfinite(d):
+        return None
+    if spread == 0:
+        return fewest
+    for k in range(fewest, most + 1):
+        se = spread * np.sqrt(2.0 / k)
+        dof = 2 * k - 2
+        if stats.t.ppf(confidence, dof) * se < margin - d:
+            return k
+        if stats.t.ppf(0.5 + 0.5 * confidence, dof) * se < d:
+            return k
+    return None
 
 
 def recommended_statement(best) -> str:
@@ -238,9 +300,17 @@ def recommended_statement(best) -> str:
     least = case_label(best["apron_length"], best["barrier_height"])
     if rec["standing"] == "the least mean":
         others = rec["candidates"] - 1
-        return (f"recommended: {label}, the least mean; " +
+        text = (f"recommended: {label}, the least mean; " +
                 (f"none of the {others} case(s) as good costs less" if others
-                 else "no other case is as good"))
+                 else "no cheaper case is known to be as good"))
+        settle = [c for c in rec.get("to_settle", []) if c["realizations"] is not None]
+        if settle:
+            c = settle[0]
+            text += (f" (the cheapest open one, "
+                     f"{case_label(c['apron_length'], c['barrier_height'])}, would be settled "
+                     f"by about {c['realizations']} realizations a case at the measured "
+                     "spread)")
+        return text
     units = "mm" if best["figure_of_merit"].endswith(("depth", "height")) else ""
     scale = 1000.0 if units else 1.0
     lo, hi = rec["difference_ci"]

@@ -106,6 +106,21 @@ def probability_least(samples, n_draws=10000, seed=0):
     return {key: float(w) / n_draws for key, w in zip(keys, wins, strict=True)}
 
 
+def probability_within_margin(samples, margin, n_draws=10000, seed=0):
+    """P(the case's true mean is within `margin` of the least true mean of all the
+    cases), from the draws of the case means (mean_draws): the chance that the case is as
+    good as the best for a design. A case known only vaguely has a wide draw and a low
+    probability, so ignorance never makes a case look good. None for every case where
+    some case has one realization."""
+    draws = mean_draws(samples, n_draws, seed)
+    if draws is None:
+        return dict.fromkeys(samples)
+    keys = list(draws)
+    table = np.column_stack([draws[k] for k in keys])
+    inside = table - table.min(axis=1, keepdims=True) <= margin
+    return {key: float(p) for key, p in zip(keys, inside.mean(axis=0), strict=True)}
+
+
 def welch_p(a, b):
     """Two-sided p-value of Welch's t-test that two cases have the same mean; NaN where
     either has fewer than two samples; 1 where both have no spread and equal means."""

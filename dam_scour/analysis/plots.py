@@ -294,11 +294,28 @@ def _unit_scale(name):
     return (1e4, "cm²") if "area" in name else (1000.0, "mm")
 
 
-def _scour_lines(ds, out, along, over, best, name, instant, envelope=None):
+def _surface_sections(ax, surface, name, along, over, values, style_of, scale, z):
+    """The response surface's mean along `along` at each value of `over`, with its
+    band of +-z posterior standard deviations, in the line's colour."""
+    mean = surface[f"{name}_surface_mean"]
+    std = surface[f"{name}_surface_std"]
+    for k, value in enumerate(values):
+        m = mean.sel({over: value}, method="nearest")
+        sd = std.sel({over: value}, method="nearest")
+        x = _on_axis(m[along].values, along)
+        colour = style_of(k, value)
+        ax.plot(x, m.values * scale, "-", color=colour, lw=0.6, alpha=0.8,
+                label="response surface, its 95 % band" if k == 0 else None)
+        ax.fill_between(x, (m - z * sd).values * scale, (m + z * sd).values * scale,
+                        color=colour, alpha=0.12, lw=0)
+
+
+def _scour_lines(ds, out, along, over, best, name, instant, envelope=None, surface=None):
     """Ensemble means with their t-intervals; the optimum starred only where resolved,
     else the indistinguishable cases ringed and the figure says 'not resolved'. With an
     `envelope` (a table of apron_length, barrier_height, low, high: the least and the
-    largest ensemble mean over the closure variants), a band beside each mean."""
+    largest ensemble mean over the closure variants), a band beside each mean; with a
+    `surface` (results/surface.nc), its sections through the grid's lines."""
     table = case_table(ds, name, instant, best.get("confidence", 0.95))
     scale, unit = _unit_scale(name)
     colours = barrier_colours(ds.barrier_height.values)
@@ -309,6 +326,10 @@ def _scour_lines(ds, out, along, over, best, name, instant, envelope=None):
         values = sorted(table[over].unique())
         step = 2.0 if along == "barrier_height" else 0.012
         dodge = {v: (k - 0.5 * (len(values) - 1)) * step for k, v in enumerate(values)}
+        if surface is not None and f"{name}_surface_mean" in surface:
+            _surface_sections(ax, surface, name, along, over, values,
+                              lambda k, v: f"C{k}" if over == "apron_length"
+                              else colours[float(v)], scale, 1.96)
         for k, (value, group) in enumerate(table.groupby(over)):
             group = group.sort_values(along)
             x = _on_axis(group[along], along) + dodge[value]
@@ -354,7 +375,7 @@ def _scour_lines(ds, out, along, over, best, name, instant, envelope=None):
         if rec is not None:
             ax.plot(_on_axis(rec[along], along) + dodge[rec[over]], rec["mean"] * scale,
                     "s", mfc="none", mec="k", mew=1.2, ms=11,
-                    label="recommended (the cheapest as good as the least)")
+                    label="recommended (the cheapest known to be as good as the best)")
         ax.set_xlabel("barrier height H [mm]" if along == "barrier_height"
                       else "apron length L [m]")
         ax.set_xticks(_on_axis(np.asarray(sorted(table[along].unique())), along))
@@ -380,21 +401,27 @@ def _on_axis(value, along):
     return value * 1000 if along == "barrier_height" else value
 
 
-def fig8(ds, best, out, name="max_scour_depth", instant=None, envelope=None):
+def fig8(ds, best, out, name="max_scour_depth", instant=None, envelope=None, surface=None):
     """The figure of merit against barrier height, one line per apron length."""
     return _scour_lines(ds, out, "barrier_height", "apron_length", best, name, instant,
-                        envelope)
+                        envelope, surface)
 
 
-def fig9(ds, best, out, name="max_scour_depth", instant=None, envelope=None):
+def fig9(ds, best, out, name="max_scour_depth", instant=None, envelope=None, surface=None):
     """The figure of merit against apron length, one line per barrier height."""
     return _scour_lines(ds, out, "apron_length", "barrier_height", best, name, instant,
-                        envelope)
+                        envelope, surface)
 
 
-def scour_map(ds, best, out, name="max_scour_depth", instant=None):
-    """Heat map of the figure of merit's ensemble mean over (L, H), each cell annotated
-    with mean +- half the confidence interval; the indistinguishable cases outlined."""
+def scour_map(ds, best, out, name="max_scour_depth", instant=None, surface=None):
+    """The figure of merit over (L, H). With a `surface` (results/surface.nc): its
+    posterior mean filled, its standard deviation as dashed contours, the design region
+    (and the probability 0.5 line) as contours, the grid cases with their ensemble
+    means and the recommended designs. Without one: a heat map of the case means, each
+    cell annotated with mean +- half the confidence interval, the indistinguishable
+    cases outlined."""
+    if surface is not None and f"{name}_surface_mean" in surface:
+        return _surface_map(ds, best, out, name, instant, surface)
     table = case_table(ds, name, instant, best.get("confidence", 0.95))
     scale, unit = _unit_scale(name)
     Ls, Hs = sorted(ds.apron_length.values), sorted(ds.barrier_height.values)
@@ -426,4 +453,63 @@ def scour_map(ds, best, out, name="max_scour_depth", instant=None):
         fig.text(0.99, 0.005, f"±: half the t-interval; outlined: not distinguishable from "
                  f"the least; {_ensemble_note(ds)}", ha="right", va="bottom", fontsize=5)
         fig.tight_layout(rect=(0, 0.03, 1, 1))
+        return _save(fig, out)
+
+
+def _surface_map(ds, best, out, name, instant, surface):
+    table = case_table(ds, name, instant, best.get("confidence", 0.95))
+    scale, unit = _unit_scale(name)
+    H = surface.barrier_height.values * 1000.0
+    L = surface.apron_length.values
+    mean = surface[f"{name}_surface_mean"].values * scale
+    std = surface[f"{name}_surface_std"].values * scale
+    prob = surface["probability_within_margin"].values
+    level = float(surface.attrs.get("region_level", 0.9))
+    margin_mm = float(surface.attrs.get("design_margin_m", 0.002)) * 1000.0
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(WIDTH * 0.6, 3.8))
+        if mean.shape[0] > 1 and mean.shape[1] > 1:
+            filled = ax.contourf(H, L, mean, levels=14, cmap="magma_r")
+            fig.colorbar(filled, ax=ax, label=f"surface mean [{unit}]")
+            lines = ax.contour(H, L, std, levels=3, colors="0.6", linewidths=0.6,
+                               linestyles="dashed")
+            ax.clabel(lines, fontsize=4.5, fmt="%.1f")
+            if np.nanmax(prob) >= 0.5:
+                ax.contour(H, L, prob, levels=[0.5], colors="c", linewidths=0.8)
+            if np.nanmax(prob) >= level:
+                ax.contour(H, L, prob, levels=[level], colors="c", linewidths=2.0)
+        ax.plot(table.barrier_height * 1000.0, table.apron_length, "o", ms=3, mfc="w",
+                mec="k", mew=0.6, label="grid cases (ensemble mean)")
+        for r in table.itertuples():
+            ax.annotate(f"{r.mean * scale:.1f}", (r.barrier_height * 1000.0, r.apron_length),
+                        xytext=(3, 3), textcoords="offset points", fontsize=5, color="k")
+        s_best = best.get("surface", {})
+        if s_best:
+            ax.plot(s_best["barrier_height"] * 1000.0, s_best["apron_length"], "k*", ms=9,
+                    label="least point of the surface mean")
+            rec = s_best.get("recommended")
+            if rec is not None:
+                ax.plot(rec["barrier_height"] * 1000.0, rec["apron_length"], "D", mfc="none",
+                        mec="b", mew=1.2, ms=8,
+                        label="recommended by the surface" + (" (interpolated)"
+                                                              if rec["interpolated"] else ""))
+        rec = best.get("recommended")
+        if rec is not None:
+            ax.plot(rec["barrier_height"] * 1000.0, rec["apron_length"], "s", mfc="none",
+                    mec="k", mew=1.2, ms=10, label="recommended case of the grid")
+        ax.plot([], [], "-", color="c", lw=2.0,
+                label=f"design region: within {margin_mm:g} mm of the best, p >= {level:g}")
+        ax.plot([], [], "-", color="c", lw=0.8, label="the same, p = 0.5")
+        pad_H, pad_L = 0.04 * (H.max() - H.min() or 1.0), 0.04 * (L.max() - L.min() or 1.0)
+        ax.set_xlim(H.min() - pad_H, H.max() + pad_H)
+        ax.set_ylim(L.min() - pad_L, L.max() + pad_L)
+        ax.set_xlabel("barrier height H [mm]")
+        ax.set_ylabel("apron length L [m]")
+        ax.set_title(_fom_label(name, instant, ds), fontsize=7)
+        fig.legend(*ax.get_legend_handles_labels(), fontsize=5, loc="lower center", ncol=2,
+                   frameon=False, bbox_to_anchor=(0.5, 0.04))
+        fig.text(0.99, 0.005, f"numbers: case means; dashed: the surface's posterior "
+                 f"standard deviation [{unit}]; {_ensemble_note(ds)}", ha="right",
+                 va="bottom", fontsize=5)
+        fig.tight_layout(rect=(0, 0.2, 1, 1))
         return _save(fig, out)

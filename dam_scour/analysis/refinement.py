@@ -1,9 +1,14 @@
-"""Refinement of the study grid around its best cases (`snakemake --cores 2 refine`).
+"""Refinement of the study grid (`snakemake --cores 2 refine`), in one of two modes.
 
-The added cases lie between the grid points near the least scour: apron lengths half way
-between the apron lengths of the two best cases, barrier heights half way between the
-grid heights up to `max_height_mm`, each kept only where the particle lattice can hold
-it (a multiple of dp, at least two particles for a barrier) so that nothing is rounded.
+- surface: the cases where the response surface (analysis/surface.py) knows least
+  whether they belong to the design region, picked one by one (surface.place_cases)
+  from the designs in the grid's box that the particle lattice holds in whole
+  millimetres (lattice_candidates).
+- midpoints: cases between the grid points near the least scour: apron lengths half way
+  between the apron lengths of the two best cases, barrier heights half way between the
+  grid heights up to `max_height_mm`.
+Either way a case is kept only where the particle lattice can hold it (a multiple of
+dp, at least two particles for a barrier) so that nothing is rounded.
 """
 
 import math
@@ -17,7 +22,31 @@ from dam_scour.case import (
     spans_min_particles,
 )
 
-__all__ = ["case_lengths_mm", "case_name", "refinement_cases"]
+__all__ = ["case_lengths_mm", "case_name", "lattice_candidates", "refinement_cases"]
+
+
+def lattice_step_mm(dp, most=1000) -> int:
+    """The least whole number of millimetres that is a whole number of particles."""
+    for k in range(1, most + 1):
+        if on_lattice(k / MM_PER_M, dp):
+            return k
+    raise ValueError(f"no length up to {most} mm is a multiple of dp = {dp} m")
+
+
+def lattice_candidates(grid, dp):
+    """The (L_mm, H_mm) in the grid's box, on the lattice in whole millimetres (a barrier
+    at least MIN_PARTICLES tall), that the grid does not have."""
+    step = lattice_step_mm(dp)
+    Ls = [L for L, _ in grid]
+    Hs = [H for _, H in grid]
+    out = []
+    for L in range(int(math.ceil(min(Ls) / step)) * step, int(max(Ls)) + 1, step):
+        for H in range(int(math.ceil(min(Hs) / step)) * step, int(max(Hs)) + 1, step):
+            if H > 0 and not spans_min_particles(H / MM_PER_M, dp):
+                continue
+            if not any(math.isclose(L, a) and math.isclose(H, b) for a, b in grid):
+                out.append((L, H))
+    return out
 
 
 def refinement_cases(table, grid, dp, max_height_mm=50.0):

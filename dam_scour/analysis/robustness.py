@@ -11,6 +11,7 @@ under each closure, and whether one case is the least under every closure.
 
 import json
 
+import numpy as np
 import pandas as pd
 import xarray as xr
 
@@ -139,3 +140,37 @@ def closure_optimum(studies: dict, **optimum_options) -> dict:
                                                         "statement")}
                         for name, best in per.items()},
     }
+
+
+def closure_surfaces(studies: dict, **surface_options) -> dict:
+    """The response surface of each closure's study (analysis/surface.py): its least
+    point and ratio with their intervals and its design region, and the region common
+    to every closure (the fine-grid points inside every closure's region; None where
+    none is)."""
+    from dam_scour.analysis.surface import (
+        MM,
+        range_text,
+        region_summary,
+        study_surface,
+        surface_statement,
+    )
+
+    per, inside = {}, []
+    for name, ds in studies.items():
+        summary, fields = study_surface(ds, **surface_options)
+        summary["statement"] = surface_statement(summary)
+        per[name] = {k: summary[k] for k in (
+            "apron_length", "barrier_height", "ratio_L_over_H", "apron_length_ci",
+            "barrier_height_ci", "ratio_L_over_H_ci", "probability_no_barrier", "region",
+            "recommended", "statement")}
+        inside.append(fields["in_design_region"].values.astype(bool))
+    common = np.logical_and.reduce(inside)
+    LL, HH = np.meshgrid(fields.apron_length.values, fields.barrier_height.values,
+                         indexing="ij")
+    region = region_summary(LL.ravel(), HH.ravel(), np.flatnonzero(common.ravel()), common.size)
+    return {"per_closure": per, "common_region": region,
+            "statement": ("a design region common to every closure: L "
+                          f"{range_text(region['apron_length'], 1.0, ' m')}, H "
+                          f"{range_text(region['barrier_height'], MM, ' mm')}"
+                          if region["points"] else
+                          "no design region common to every closure")}

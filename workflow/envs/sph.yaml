@@ -10,6 +10,7 @@ dependencies:
   - numpy>=1.26
   - pandas>=2.0
   - scipy>=1.11
+  - scikit-learn>=1.3
   - xarray>=2024.1
   - netcdf4>=1.6.2
   - matplotlib-base>=3.8

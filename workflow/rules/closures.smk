@@ -80,7 +80,9 @@ rule closure_summary:
         time_band=config["claims"]["time_band"],
         margin=config["equivalence_margin"],
         design_margin=config["design_margin"],
+        design_probability=config["design_probability"],
         cost=config["cost"],
+        surface=config["surface"],
     conda:
         "../envs/sph.yaml"
     log:

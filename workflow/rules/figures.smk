@@ -3,6 +3,7 @@ rule figures:
     input:
         study="results/study.nc",
         optimum="results/optimum.json",
+        surface="results/surface.nc",
     output:
         snapshots=report(
             expand("results/figures/fig5_6_snapshots_L{L}.png", L=apron_lengths_mm()),

@@ -32,14 +32,17 @@ rule optimum:
     input:
         study="results/study.nc",
     output:
-        "results/optimum.json",
+        optimum="results/optimum.json",
+        surface="results/surface.nc",
     params:
         figure_of_merit=config["figure_of_merit"],
         instant=config["figure_of_merit_instant"],
         confidence=config["confidence"],
         margin=config["equivalence_margin"],
         design_margin=config["design_margin"],
+        design_probability=config["design_probability"],
         cost=config["cost"],
+        surface=config["surface"],
     conda:
         "../envs/sph.yaml"
     log:

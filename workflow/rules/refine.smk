@@ -1,18 +1,24 @@
-# snakemake --cores 2 refine: cases between the grid points around the best cases, run
-# with the same K, gathered with the grid's into results/refine/study.nc (ordinary rows
-# of the database) and a new optimum.
+# snakemake --cores 2 refine: cases placed by the response surface where they decide (or,
+# mode midpoints, between the grid points around the best cases), run with the same K,
+# gathered with the grid's into results/refine/study.nc (ordinary rows of the database),
+# a new optimum and a refitted surface.
 
 
 checkpoint refine_grid:
-    """The added cases (dam_scour/analysis/refinement.py), from the base study's ensemble means."""
+    """The added cases (dam_scour/analysis/refinement.py), from the base study's surface
+    or its ensemble means."""
     input:
         study="results/study.nc",
     output:
-        "results/refine/cases.tsv",
+        cases="results/refine/cases.tsv",
+        placement="results/refine/placement.json",
     params:
         grid=[(r.apron_length_mm, r.barrier_height_mm) for r in CASES.values()],
         dp=config["dp"],
-        max_height_mm=config["refine"]["max_height_mm"],
+        refine=config["refine"],
+        surface=config["surface"],
+        realizations=config["realizations"],
+        design_margin=config["design_margin"],
         figure_of_merit=config["figure_of_merit"],
         instant=config["figure_of_merit_instant"],
     conda:
@@ -56,14 +62,17 @@ rule refine_optimum:
     input:
         study="results/refine/study.nc",
     output:
-        "results/refine/optimum.json",
+        optimum="results/refine/optimum.json",
+        surface="results/refine/surface.nc",
     params:
         figure_of_merit=config["figure_of_merit"],
         instant=config["figure_of_merit_instant"],
         confidence=config["confidence"],
         margin=config["equivalence_margin"],
         design_margin=config["design_margin"],
+        design_probability=config["design_probability"],
         cost=config["cost"],
+        surface=config["surface"],
     conda:
         "../envs/sph.yaml"
     log:
@@ -79,3 +88,4 @@ rule refine:
     input:
         "results/refine/study.nc",
         "results/refine/optimum.json",
+        "results/refine/surface.nc",

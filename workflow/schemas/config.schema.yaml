@@ -56,6 +56,37 @@ properties:
     exclusiveMinimum: 0
     default: 0.002
     description: cases whose 90 % interval of difference lies within +- this are equivalent (two one-sided tests; m)
+  design_probability:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1
+    default: 0.9
+    description: "a design is as good as the best when it lies within design_margin of the best with at least this probability (the recommended design, the design region; docs/uncertainty.md)"
+  surface:
+    type: object
+    description: "the response surface of the figure of merit over (L, H) (docs/uncertainty.md): results/surface.nc and optimum.json's surface"
+    default: {method: gp, points: [41, 41], draws: 2000, seed: 0}
+    properties:
+      method:
+        enum: [gp, quadratic]
+        description: "gp: a Gaussian process (squared-exponential kernel); quadratic: a Bayesian quadratic regression, the lower-order fallback"
+      points:
+        type: array
+        items: {type: integer, minimum: 2, maximum: 201}
+        minItems: 2
+        maxItems: 2
+        description: "[apron lengths, barrier heights] of the fine grid the surface is evaluated on, over the grid's box"
+      draws:
+        type: integer
+        minimum: 100
+        maximum: 100000
+        description: joint posterior draws of the surface (the optimum's interval, the design region)
+      seed:
+        type: integer
+        minimum: 0
+        description: seed of the fit's restarts and of the draws
+    required: [method, points, draws, seed]
+    additionalProperties: false
   claims:
     type: object
     description: the reference study's claim on the timing of the deepest scour
@@ -77,7 +108,17 @@ properties:
       max_height_mm:
         type: number
         minimum: 0
-        description: barrier heights are refined up to this one (mm)
+        description: "mode midpoints: barrier heights are refined up to this one (mm)"
+      mode:
+        enum: [midpoints, surface]
+        default: surface
+        description: "midpoints: cases half way between the grid points around the best; surface: the cases whose membership of the design region the response surface knows least (docs/uncertainty.md)"
+      cases:
+        type: integer
+        minimum: 1
+        maximum: 20
+        default: 2
+        description: "mode surface: the cases added (each with the study's K realizations)"
     required: [max_height_mm]
     additionalProperties: false
   profile_time:

@@ -11,6 +11,7 @@ from dam_scour.analysis.robustness import (
     closure_envelope,
     closure_optimum,
     closure_study,
+    closure_surfaces,
     robust_claims,
 )
 from dam_scour.analysis.study import write_study
@@ -30,7 +31,13 @@ robust = robust_claims(claims)
 robust.to_csv(sm.output.robust, index=False, float_format="%.4g")
 best = closure_optimum(studies, name=p.figure_of_merit, instant=p.instant,
                        confidence=p.confidence, margin=p.margin,
-                       design_margin=p.design_margin, cost=dict(p.cost))
+                       design_margin=p.design_margin, cost=dict(p.cost),
+                       design_probability=p.design_probability)
+s = p.surface
+best["surface"] = closure_surfaces(
+    studies, name=p.figure_of_merit, instant=p.instant, design_margin=p.design_margin,
+    level=p.design_probability, cost=dict(p.cost), confidence=p.confidence,
+    method=s["method"], points=s["points"], n_draws=s["draws"], seed=s["seed"])
 with open(sm.output.optimum, "w") as f:
     json.dump(best, f, indent=2)
 write_study(closure_study(studies, dict(p.variants)), sm.output.study)
@@ -38,7 +45,8 @@ write_study(closure_study(studies, dict(p.variants)), sm.output.study)
 reference = studies[p.closures[0]]
 envelope = closure_envelope(studies, p.figure_of_merit, p.instant)
 reference_best = optimum(reference, p.figure_of_merit, p.instant, p.confidence, p.margin,
-                         design_margin=p.design_margin, cost=dict(p.cost))
+                         design_margin=p.design_margin, cost=dict(p.cost),
+                         design_probability=p.design_probability)
 fig8(reference, reference_best, sm.output.vs_height, p.figure_of_merit, p.instant, envelope)
 fig9(reference, reference_best, sm.output.vs_length, p.figure_of_merit, p.instant, envelope)
 logging.info("%s", robust[["claim", "case", "robust"]].to_string(index=False))

@@ -19,14 +19,16 @@ from dam_scour.run import configure_job
 sm = snakemake  # noqa: F821
 configure_job(sm.log[0])
 best = json.loads(Path(sm.input.optimum).read_text())
+with open_study(sm.input.surface) as surface:
+    surface = surface.load()
 fom = (sm.params.figure_of_merit, sm.params.instant)
 with open_study(sm.input.study) as ds:
     ds = ds.load()
 pattern = str(Path(sm.output.snapshots[0]).parent / "fig5_6_snapshots_L{L}.png")
 fig5_6(ds, sm.params.snapshot_times, pattern)
 fig7(ds, sm.params.profile_time, sm.output.profiles)
-fig8(ds, best, sm.output.vs_height, *fom)
-fig9(ds, best, sm.output.vs_length, *fom)
+fig8(ds, best, sm.output.vs_height, *fom, surface=surface)
+fig9(ds, best, sm.output.vs_length, *fom, surface=surface)
 scour_history(ds, sm.output.history)
-scour_map(ds, best, sm.output.map, *fom)
+scour_map(ds, best, sm.output.map, *fom, surface=surface)
 scour_hole_closeup(ds, sm.params.profile_time, sm.output.closeup)
