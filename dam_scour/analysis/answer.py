@@ -13,6 +13,7 @@ from scipy import stats
 
 from dam_scour.analysis.database import case_table, recommended_statement
 from dam_scour.analysis.numbers import interval, with_interval
+from dam_scour.analysis.robustness import NOT_POOLED
 from dam_scour.case import case_label
 
 MM = 1000.0  # the page shows lengths in mm
@@ -145,12 +146,20 @@ def robust_section(robust_csv, closure_optimum_json):
     lines = ["## What holds under every closure of the sediment model", "",
              f"The claims tested under each of {len(best['closures'])} closures "
              f"({', '.join(best['closures'])}; docs/closures.md), from "
-             "`robust_claims.csv`:", "",
-             "| claim | case | under every closure | holds / refuted / not resolved | "
-             "effect over the closures |", "|---|---|---|---|---|"]
+             "`robust_claims.csv`. *For a further closure*: the effect pooled over the "
+             "closures with the closure as a random effect, and its prediction interval "
+             "for one more closure of the same kind (docs/closures.md); the claim holds or "
+             "is refuted there only where that interval excludes zero.", "",
+             "| claim | case | under every closure | for a further closure | pooled effect "
+             "(prediction interval) | holds / refuted / not resolved | effect over the "
+             "closures |", "|---|---|---|---|---|---|---|"]
     for r in robust.itertuples():
-        lines.append(f"| {r.claim} | {r.case} | **{r.robust}** | {r.holds} / {r.refuted} / "
-                     f"{r.not_resolved} | {r.value_min:g} to {r.value_max:g} {r.units} |")
+        pooled = getattr(r, "pooled_verdict", NOT_POOLED)
+        effect = ("-" if pooled == NOT_POOLED else
+                  with_interval(r.pooled, r.prediction_low, r.prediction_high) + f" {r.units}")
+        lines.append(f"| {r.claim} | {r.case} | **{r.robust}** | {pooled} | {effect} | "
+                     f"{r.holds} / {r.refuted} / {r.not_resolved} | "
+                     f"{interval(r.value_min, r.value_max)} {r.units} |")
     lines += ["", f"Optimum: {best['statement']}.", ""]
     surfaces = best.get("surface")
     if surfaces:

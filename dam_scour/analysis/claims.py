@@ -35,9 +35,16 @@ def _verdict(lo, hi, holds_if_negative=True, margin=0.0):
     return NOT_RESOLVED
 
 
-def _row(claim, case, quantity, value, lo, hi, units, verdict):
+# what the effect of a claim must be for the claim to hold (the `holds_if` column): below
+# zero, above zero, inside +-design_margin (a claim of no effect), inside a time band
+NEGATIVE, POSITIVE, INSIDE_MARGIN, INSIDE_BAND = ("negative", "positive", "inside the margin",
+                                                  "inside the band")
+
+
+def _row(claim, case, quantity, value, lo, hi, units, verdict, holds_if=NEGATIVE):
     return {"claim": claim, "case": case, "quantity": quantity, "value": value,
-            "ci_low": lo, "ci_high": hi, "units": units, "verdict": verdict}
+            "ci_low": lo, "ci_high": hi, "units": units, "verdict": verdict,
+            "holds_if": holds_if}
 
 
 def _mm(v):
@@ -74,7 +81,7 @@ def claims_table(ds, name="max_scour_depth", instant=None, confidence=0.95,
                                  "deeper than none", f"L = {L:g} m",
                                  f"{what}: S(H = {high * 1000:g} mm) - S(none)",
                                  _mm(d), _mm(lo), _mm(hi), "mm",
-                                 _verdict(lo, hi, False, margin)))
+                                 _verdict(lo, hi, False, margin), POSITIVE))
             rows.extend(_optimum_height_rows(samples, L, Hs, what, confidence, margin))
     rows.extend(_length_against_height(samples, Ls, Hs, what, confidence, margin, n_boot,
                                        seed))
@@ -107,7 +114,7 @@ def _length_matters_little(samples, Ls, Hs, what, confidence, design_margin):
                          f"{design_margin * 1000:g} mm)", barrier_label(H),
                          f"{what}: S(L = {long:g} m) - S(L = {short:g} m); "
                          f"{(2 * confidence - 1) * 100:g} % interval (two one-sided tests)",
-                         _mm(d), _mm(lo), _mm(hi), "mm", verdict))
+                         _mm(d), _mm(lo), _mm(hi), "mm", verdict, INSIDE_MARGIN))
     return rows
 
 
@@ -160,7 +167,8 @@ def _length_against_height(samples, Ls, Hs, what, confidence, margin, n_boot, se
         lo, hi = np.quantile(effect, [0.5 - 0.5 * confidence, 0.5 + 0.5 * confidence])
     return [_row("the apron length matters less than the barrier height", "all",
                  f"{what}: range over H - range over L of the case means",
-                 _mm(d), _mm(lo), _mm(hi), "mm", _verdict(lo, hi, False, margin))]
+                 _mm(d), _mm(lo), _mm(hi), "mm", _verdict(lo, hi, False, margin),
+                 POSITIVE)]
 
 
 def _peak_time_rows(ds, peak_time, band, confidence):
@@ -187,4 +195,4 @@ def _peak_time_rows(ds, peak_time, band, confidence):
     return [_row(f"the maximum scour occurs near t = {peak_time:g} s (+-{band:g} s) in "
                  f"all cases", f"farthest case: {label}",
                  "time of the maximum of S(t) over the analysis window", m, lo, hi, "s",
-                 verdict)]
+                 verdict, INSIDE_BAND)]

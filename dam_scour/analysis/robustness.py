@@ -70,10 +70,14 @@ def robust_verdict(verdicts) -> str:
     return NOT_RESOLVED
 
 
-def robust_claims(table: pd.DataFrame) -> pd.DataFrame:
+def robust_claims(table: pd.DataFrame, confidence=0.95, design_margin=None) -> pd.DataFrame:
     """Per claim and case of closure_claims: the robust verdict, how many closures say
-    each verdict, the closures that disagree with the first (the reference), and the
-    effect's range over the closures with the widest interval."""
+    each verdict, the closures that disagree with the first (the reference), the
+    effect's range over the closures with the widest interval, and the effect pooled
+    over the closures as a random effect with its prediction interval for a further
+    closure and the verdict it gives (pooled_effect, pooled_verdict; design_margin in m
+    for the claims of no effect)."""
+    design_margin_mm = None if design_margin is None else design_margin * 1000.0
     rows = []
     # a claim over the whole grid names, as its case, the case that decides it (the
     # farthest from the claim), which may differ between closures: one row for all
@@ -81,6 +85,12 @@ def robust_claims(table: pd.DataFrame) -> pd.DataFrame:
     for (claim, case), g in table.assign(scope=scope).groupby(["claim", "scope"],
                                                                sort=False):
         reference = g.verdict.iloc[0]
+        holds_if = g.holds_if.iloc[0] if "holds_if" in g else None
+        # a time of the farthest case differs in case between closures: not pooled
+        poolable = holds_if in ("negative", "positive", "inside the margin")
+        pooled = (pooled_effect(g.value, g.ci_low, g.ci_high, confidence,
+                                2 * confidence - 1 if holds_if == "inside the margin"
+                                else None) if poolable else None)
         rows.append({
             "claim": claim, "case": case, "quantity": g.quantity.iloc[0],
             "robust": robust_verdict(g.verdict),
@@ -92,8 +102,67 @@ def robust_claims(table: pd.DataFrame) -> pd.DataFrame:
             "value_min": g.value.min(), "value_max": g.value.max(),
             "ci_low_min": g.ci_low.min(), "ci_high_max": g.ci_high.max(),
             "units": g.units.iloc[0],
+            "pooled_verdict": pooled_verdict(pooled, holds_if, design_margin_mm),
+            **{k: (pooled or {}).get(k, np.nan) for k in (
+                "pooled", "pooled_low", "pooled_high", "tau", "prediction_low",
+                "prediction_high", "closures_pooled")},
         })
     return pd.DataFrame(rows)
+
+
+POOLED_HOLDS = "holds for a further closure"
+POOLED_REFUTED = "refuted for a further closure"
+NOT_POOLED = "not pooled"
+
+
+def pooled_effect(values, lows, highs, confidence=0.95, interval_confidence=None):
+    """The effect pooled over closures with the closure as a random effect: each
+    closure's effect with the standard error its interval implies (read as normal, which
+    makes it wider than a Student-t reading at K = 3, so the pooled interval errs wide),
+    DerSimonian & Laird's (1986) between-closure variance tau^2 (statsmodels'
+    combine_effects, method "chi2"), the pooled mean and its interval, and the
+    prediction interval for the effect under a further closure of the same kind,
+    mu +- t(k - 2) sqrt(tau^2 + se(mu)^2) (Higgins, Thompson & Spiegelhalter 2009,
+    J. R. Stat. Soc. A 172:137-159). `interval_confidence`: the level of the given
+    intervals (that of an equivalence test's, 2 confidence - 1). None with fewer than
+    three closures with an interval."""
+    from scipy import stats
+    from statsmodels.stats.meta_analysis import combine_effects
+
+    v, lo, hi = (np.asarray(a, dtype=float) for a in (values, lows, highs))
+    ok = np.isfinite(v) & np.isfinite(lo) & np.isfinite(hi) & (hi > lo)
+    if ok.sum() < 3:
+        return None
+    z = stats.norm.ppf(0.5 + 0.5 * (interval_confidence or confidence))
+    se = (hi[ok] - lo[ok]) / (2.0 * z)
+    res = combine_effects(v[ok], se**2, method_re="chi2", use_t=False)
+    mu, se_mu, tau2 = float(res.mean_effect_re), float(res.sd_eff_w_re), float(res.tau2)
+    if tau2 <= 0.0:  # DerSimonian & Laird truncate at zero; statsmodels does not
+        mu, se_mu, tau2 = float(res.mean_effect_fe), float(res.sd_eff_w_fe), 0.0
+    k = int(ok.sum())
+    q = stats.norm.ppf(0.5 + 0.5 * confidence)
+    half = stats.t.ppf(0.5 + 0.5 * confidence, k - 2) * np.sqrt(tau2 + se_mu**2)
+    return {"pooled": mu, "pooled_low": mu - q * se_mu, "pooled_high": mu + q * se_mu,
+            "tau": float(np.sqrt(tau2)), "prediction_low": float(mu - half),
+            "prediction_high": float(mu + half), "closures_pooled": k}
+
+
+def pooled_verdict(pooled, holds_if, margin_mm=None):
+    """The verdict of a claim for a further closure, from its prediction interval: holds
+    or refuted where that interval excludes zero on one side (for a claim of no effect:
+    holds where it lies inside +-margin, refuted where it excludes zero)."""
+    if pooled is None:
+        return NOT_POOLED
+    lo, hi = pooled["prediction_low"], pooled["prediction_high"]
+    if holds_if == "inside the margin":
+        if margin_mm is not None and -margin_mm < lo and hi < margin_mm:
+            return POOLED_HOLDS
+        return POOLED_REFUTED if lo > 0 or hi < 0 else NOT_RESOLVED
+    if hi < 0:
+        return POOLED_HOLDS if holds_if == "negative" else POOLED_REFUTED
+    if lo > 0:
+        return POOLED_REFUTED if holds_if == "negative" else POOLED_HOLDS
+    return NOT_RESOLVED
 
 
 def closure_optimum(studies: dict, **optimum_options) -> dict:

@@ -11,6 +11,7 @@ dependencies:
   - pandas>=2.0
   - scipy>=1.11
   - scikit-learn>=1.3
+  - statsmodels>=0.14
   - xarray>=2024.1
   - netcdf4>=1.6.2
   - matplotlib-base>=3.8

@@ -27,7 +27,7 @@ claims = closure_claims(studies, name=p.figure_of_merit, instant=p.instant,
                         time_band=p.time_band, margin=p.margin,
                         design_margin=p.design_margin)
 claims.to_csv(sm.output.claims, index=False, float_format="%.4g")
-robust = robust_claims(claims)
+robust = robust_claims(claims, p.confidence, p.design_margin)
 robust.to_csv(sm.output.robust, index=False, float_format="%.4g")
 best = closure_optimum(studies, name=p.figure_of_merit, instant=p.instant,
                        confidence=p.confidence, margin=p.margin,
