@@ -1,8 +1,10 @@
 rule validation_page:
     """docs/validation.md from the committed validation records (docs/validation/*.csv):
-    the ladder, the paper resolution and the time-step knob, with their verdicts."""
+    the ladder, the paper resolution and the time-step knob, with their verdicts; the
+    onset of motion against the packaged incipient-motion observations."""
     input:
         expand("docs/validation/{record}", record=VALIDATION_RECORDS),
+        "dam_scour/data/incipient_motion_flume_compilation.csv",
     output:
         "docs/validation.md",
     conda:
