@@ -497,9 +497,14 @@ def _surface_map(ds, best, out, name, instant, surface):
         if rec is not None:
             ax.plot(rec["barrier_height"] * 1000.0, rec["apron_length"], "s", mfc="none",
                     mec="k", mew=1.2, ms=10, label="recommended case of the grid")
-        ax.plot([], [], "-", color="c", lw=2.0,
-                label=f"design region: within {margin_mm:g} mm of the best, p >= {level:g}")
-        ax.plot([], [], "-", color="c", lw=0.8, label="the same, p = 0.5")
+        if np.nanmax(prob) >= level:
+            ax.plot([], [], "-", color="c", lw=2.0, label=f"design region: within "
+                    f"{margin_mm:g} mm of the best, p >= {level:g}")
+        else:
+            ax.plot([], [], " ", label=f"no design region: no design is within "
+                    f"{margin_mm:g} mm of the best with p >= {level:g}")
+        if np.nanmax(prob) >= 0.5:
+            ax.plot([], [], "-", color="c", lw=0.8, label="within the margin, p = 0.5")
         pad_H, pad_L = 0.04 * (H.max() - H.min() or 1.0), 0.04 * (L.max() - L.min() or 1.0)
         ax.set_xlim(H.min() - pad_H, H.max() + pad_H)
         ax.set_ylim(L.min() - pad_L, L.max() + pad_L)

@@ -473,22 +473,25 @@ def membership_uncertainty(surface, L, H, design_margin, n_draws=1000, seed=0):
 
 def place_cases(surface, candidates, n_cases, realizations, design_margin, n_draws=1000,
                 seed=0):
-    """Pick n_cases of the candidates [(L, H)] one by one: each the candidate whose
-    membership of the design region is most uncertain (membership_uncertainty; a tie
-    goes to the larger posterior standard deviation), then believed run
-    (with_believed_case) before the next pick. Returns a row per pick: the case, p, the
-    uncertainty and the posterior mean and standard deviation at the pick."""
+    """Pick n_cases of the candidates [(L, H)] one by one, each the candidate with the
+    largest min(p, 1 - p) s^2 / (s^2 + s_r^2 / K): the chance that the design region
+    misclassifies it (membership_uncertainty) times the share of its posterior variance
+    s^2 that K realizations there (each of variance s_r^2, the pooled spread) would
+    remove; then the pick is believed run (with_believed_case) before the next, so the
+    picks spread. Returns a row per pick: the case, p, the misclassification, the
+    variance share, the posterior mean and standard deviation at the pick."""
     left = [tuple(map(float, c)) for c in candidates]
     picks = []
     for k in range(min(n_cases, len(left))):
         L, H = np.array(left).T
         risk, p = membership_uncertainty(surface, L, H, design_margin, n_draws, seed + k)
         mean, std = surface.predict(L, H)
-        i = int(np.lexsort((-std, -risk))[0])
+        share = std**2 / (std**2 + surface.noise_var / realizations)
+        i = int(np.argmax(risk * share))
         picks.append({"apron_length": left[i][0], "barrier_height": left[i][1],
                       "probability_within_margin": float(p[i]),
-                      "misclassification": float(risk[i]), "surface_mean": float(mean[i]),
-                      "surface_std": float(std[i])})
+                      "misclassification": float(risk[i]), "variance_share": float(share[i]),
+                      "surface_mean": float(mean[i]), "surface_std": float(std[i])})
         surface = with_believed_case(surface, *left[i], realizations)
         del left[i]
     return picks

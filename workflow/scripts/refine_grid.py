@@ -33,9 +33,11 @@ with open_study(sm.input.study) as ds:
         added = sorted((round(r["apron_length"] * MM_PER_M), round(r["barrier_height"]
                                                                     * MM_PER_M))
                        for r in picks)
-        placement.update(rule="the candidate whose membership of the design region is "
-                              "most uncertain, min(p, 1 - p), each pick believed run "
-                              "before the next", candidates=len(candidates), picks=picks)
+        placement.update(rule="the candidate with the largest min(p, 1 - p) times the "
+                              "share of its posterior variance K realizations would "
+                              "remove (p: its probability of lying within the design "
+                              "margin of the best), each pick believed run before the "
+                              "next", candidates=len(candidates), picks=picks)
 placement["added_mm"] = [list(c) for c in added]
 pd.DataFrame(added, columns=["apron_length_mm", "barrier_height_mm"]).to_csv(
     sm.output.cases, sep="\t", index=False)
