@@ -1,5 +1,7 @@
 """Diagnostics sampled at every output instant (docs/model.md section 8)."""
 
+import math
+
 import numpy as np
 
 from dam_scour.engine.kernel import kernel_array
@@ -76,6 +78,23 @@ def bed_reach(values):
     return [min(b["x"][0] for b in blocks), max(b["x"][1] for b in blocks)]
 
 
+def steepest_face(zb, x, mask, cells):
+    """The steepest bed face (degrees from the horizontal) between two grid points
+    `cells` apart, both in `mask` with a bed, and the x of its midpoint; (NaN, NaN)
+    where no pair has a bed. A cohesionless bed under water cannot hold a face much
+    steeper than its friction angle for long."""
+    z = np.where(mask, zb, np.nan)
+    if z.size <= cells:
+        return math.nan, math.nan
+    rise = np.abs(z[cells:] - z[:-cells])
+    if not np.isfinite(rise).any():
+        return math.nan, math.nan
+    k = int(np.nanargmax(rise))
+    width = x[k + cells] - x[k]
+    return (float(math.degrees(math.atan2(rise[k], width))),
+            float(0.5 * (x[k] + x[k + cells])))
+
+
 class Recorder:
     """Collects the diagnostics of one run; `sample` is the Simulation output hook."""
 
@@ -99,6 +118,7 @@ class Recorder:
             scour_reach = values["bed"]["scour_reach"]
             self.in_scour_reach = self.on_bed & (
                 True if scour_reach is None else self.x <= reach[0] + scour_reach)
+            self.face_cells = max(1, int(round(values["bed"]["face_width"] / self.dp)))
             sed_blocks = [b for b in values["fluid"].values() if b["phase"] == "sediment"]
             self.bed_floor = min(b["z"][0] for b in sed_blocks)
             self.bed = BedSurface(self.x[self.on_bed], self.bed_floor,
@@ -185,6 +205,9 @@ class Recorder:
         k = int(np.nanargmax(np.where(np.isfinite(in_reach), in_reach, -np.inf)))
         self._add(s, "max_scour_depth_history", float(scour[k]))
         self._add(s, "max_scour_x_history", float(self.x[k]))
+        angle, where = steepest_face(zb, self.x, self.in_scour_reach, self.face_cells)
+        self._add(s, "steepest_face_angle", angle)
+        self._add(s, "steepest_face_x", where)
         self._add(s, "eroded_area", float(np.nansum(np.clip(in_reach, 0.0, None)) * self.dp))
         self._add(s, "deposited_area", float(np.nansum(np.clip(-in_reach, 0.0, None)) * self.dp))
         carried = self.bed.carried(xs, zs, zb[self.on_bed], self.reach)

@@ -35,6 +35,9 @@ VARIABLES = {
     "scour_depth": ("m", "scour depth, initial minus current bed elevation (erosion > 0)"),
     "max_scour_depth_history": ("m", "maximum scour depth S(t) over the scour reach"),
     "max_scour_x_history": ("m", "position of the maximum scour depth"),
+    "steepest_face_angle": ("degree", "steepest bed face of the scour reach over "
+                            "bed.face_width (angle from the horizontal)"),
+    "steepest_face_x": ("m", "x of the middle of the steepest bed face"),
     "eroded_area": ("m2", "eroded area per unit width over the scour reach "
                     "(integral of positive scour)"),
     "deposited_area": ("m2", "deposited area per unit width over the scour reach "

@@ -185,6 +185,42 @@ def test_face_steeper_than_phi_fails_and_comes_to_rest_near_phi():
     assert _at_rest(rec)
     angle = face_angle(sim.p, 0.005, height, crest)
     assert REST_BAND[0] <= angle <= REST_BAND[1], angle
+    # run.nc's face diagnostic: the built face at the start, within the lattice's
+    # staircase (each end of the 25 mm width off the face by up to dp / 2), then under
+    # phi + 10 deg at rest, the yardstick of a face that cannot stand
+    steepest = series(rec, "steepest_face_angle")
+    tan0, stair = math.tan(math.radians(PHI + 15.0)), 0.005 / 0.025
+    assert math.degrees(math.atan(tan0 - stair)) <= steepest[0] <= math.degrees(
+        math.atan(tan0 + stair)), steepest[0]
+    assert steepest[-1] < PHI + 10.0, steepest[-1]
+
+
+def test_face_diagnostic_reads_the_built_slope():
+    """The steepest bed face (diagnostics.steepest_face over 30 mm) of the submerged
+    slope at t = 0, dp = 2.5 mm (no step is run), against the angle it was built with:
+    within the staircase of the particle lattice, atan(tan(angle) +- dp / width), for a
+    face steeper than phi (46 deg) and one gentler (21 deg). Measured where the built bed
+    is thicker than 1.5 times the bed measure's smoothing length: a thinner edge (the
+    toe) reads steeper, since
+    the kernel-smoothed fraction of a layer thinner than the kernel never reaches its
+    0.5 crossing at the layer's top (measured: 28 deg at the toe of the 21 deg face)."""
+    from dam_scour.diagnostics import steepest_face
+
+    for angle in (46.0, 21.0):
+        raw = yaml.safe_load(resolve_path("submerged_slope").read_text())
+        raw["parameters"]["slope"]["angle_deg"] = angle
+        raw["resolution"]["dp"] = 0.0025
+        sim = Simulation(Scene(raw, "slope"))
+        rec = Recorder(sim)
+        rec.sample(sim)
+        height, crest = (sim.scene.get(k) for k in ("slope.height", "slope.crest"))
+        t = math.tan(math.radians(angle))
+        built = np.clip(height - (rec.x - crest).clip(0.0) * t, 0.0, None)
+        thick = built > 1.5 * sim.scene.get("bed.smoothing_length")
+        got, _ = steepest_face(rec.profiles["bed_elevation"][0], rec.x, thick, 12)
+        stair = 0.0025 / 0.03
+        assert math.degrees(math.atan(t - stair)) <= got <= math.degrees(
+            math.atan(t + stair)), (angle, got)
 
 
 def test_dry_face_steeper_than_phi_comes_to_rest_near_phi():

@@ -23,12 +23,16 @@ SERIES_VARS = ("max_scour_depth_history", "max_scour_x_history", "eroded_area", 
                "carried_sediment_x", "carried_sediment_z",
                "front_position", "water_mass", "sediment_mass", "max_density_error",
                "max_density_error_water", "density_error_water_p999", "kinetic_energy",
-               "n_suspended", "deep_bed_displacement")
+               "n_suspended", "deep_bed_displacement", "steepest_face_angle")
 INTEGER_ATTRS = ("n_particles", "n_steps")
 RUN_ATTRS = ("dp", "n_particles", "n_steps", "wall_time_s", "c0", "max_mach")
 # the figures of merit of one run (docs/uncertainty.md); ensemble statistics of each
 FIGURES_OF_MERIT = ("max_scour_depth", "max_scour_time", "max_scour_location",
-                    "max_scour_depth_at_instant", "eroded_area_at_instant")
+                    "max_scour_depth_at_instant", "eroded_area_at_instant",
+                    "steep_face_fraction", "steep_face_longest")
+# a bed face this much steeper than the friction angle is one a cohesionless bed under
+# water cannot hold (the issue's yardstick for standing walls and spikes)
+STEEP_FACE_EXCESS_DEG = 10.0
 
 
 def case_of(run) -> tuple[float, float]:
@@ -82,6 +86,9 @@ def case_dataset(run: xr.Dataset, apron_length, barrier_height, window, instants
         ds["max_scour_depth_at_instant"] = ("instant", at["max_scour_depth"].values)
         ds["eroded_area_at_instant"] = ("instant", at["eroded_area"].values)
         ds = ds.assign_coords(instant=("instant", np.asarray(instants, dtype=float)))
+    if "steepest_face_angle" in run:
+        fraction, longest = steep_face_persistence(run, window)
+        ds["steep_face_fraction"], ds["steep_face_longest"] = fraction, longest
     for name in RUN_ATTRS:
         value = run.attrs.get(name, np.nan)
         ds[name] = int(value) if name in INTEGER_ATTRS else float(value)
@@ -89,6 +96,24 @@ def case_dataset(run: xr.Dataset, apron_length, barrier_height, window, instants
     return ds.expand_dims(apron_length=[float(apron_length)],
                           barrier_height=[float(barrier_height)],
                           realization=[int(realization)])
+
+
+def steep_face_persistence(run, window):
+    """How often and how long the scour reach holds a face steeper than the friction
+    angle plus STEEP_FACE_EXCESS_DEG over the analysis window: the fraction of the
+    outputs that do, and the longest stretch of consecutive such outputs (s, counted as
+    output intervals)."""
+    phi = float(run_parameters(run).get("sediment.friction_angle_deg", np.nan))
+    t0, t1 = window
+    inside = (run.time >= t0 - 1e-9) & (run.time <= t1 + 1e-9)
+    angle = run["steepest_face_angle"].where(inside, drop=True).values
+    steep = np.nan_to_num(angle, nan=0.0) > phi + STEEP_FACE_EXCESS_DEG
+    if not steep.size:
+        return np.nan, np.nan
+    runs = np.diff(np.flatnonzero(np.diff(np.concatenate([[0], steep.astype(int), [0]]))))
+    longest = int(runs[::2].max()) if runs.size else 0
+    interval = float(np.median(np.diff(run.time.values))) if run.time.size > 1 else 0.0
+    return float(steep.mean()), longest * interval
 
 
 ATTRS = {
@@ -101,6 +126,12 @@ ATTRS = {
     "eroded_area_at_instant": ("m2", "eroded area per unit width over the scour reach at "
                                "the instant"),
     "instant": ("s", "instants at which figures of merit are taken"),
+    "steepest_face_angle": ("degree", "steepest bed face of the scour reach over "
+                            "bed.face_width (angle from the horizontal)"),
+    "steep_face_fraction": ("1", "fraction of the outputs of the analysis window with a "
+                            "bed face steeper than the friction angle + 10 degrees"),
+    "steep_face_longest": ("s", "longest stretch of the analysis window with a bed face "
+                           "steeper than the friction angle + 10 degrees"),
     "realization": ("1", "index of the realization (seeded initial perturbation)"),
     "seed": ("1", "seed of the realization's initial perturbation"),
     "dp": ("m", "initial particle spacing"),

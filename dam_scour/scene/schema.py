@@ -179,6 +179,10 @@ SCHEMA = {
         # m downstream of the start of the bed grid over which S(t) and the eroded and
         # deposited areas are taken (short of an end-wall run-up); None: the whole grid
         "scour_reach": Param("float", None, lo=0.0, optional=True),
+        # m: the horizontal width over which the steepest bed face of the scour reach is
+        # measured (diagnostics.steepest_face): a few particles at the study's dp, wider
+        # than a grain, so that one particle's step is not a face
+        "face_width": _pos(0.025, hi=0.5),
     },
     # a seeded, physically negligible perturbation of the initial fluid positions: one
     # realization of an ensemble (uniform in [-amplitude, amplitude] dp in x and z)
