@@ -274,8 +274,8 @@ def test_the_recommended_design_is_the_cheapest_of_those_as_good_as_the_least():
     rec = barrier_only["recommended"]
     assert (rec["apron_length"], rec["barrier_height"]) == (0.75, 0.025)
     assert rec["standing"] == "the least mean" and rec["saving"] == 0.0
-    assert "recommended: L = 0.75 m, H = 25 mm, the least mean; none of the" in \
-        barrier_only["statement"]
+    assert "recommended: L = 0.75 m, H = 25 mm, the least mean (within +-2 mm of the best " \
+        "with probability 1.00); none of the" in barrier_only["statement"]
 
 
 def test_a_claim_of_no_effect_is_tested_for_equivalence():

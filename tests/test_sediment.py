@@ -709,6 +709,42 @@ def test_an_exponent_for_a_law_without_one_is_refused():
     assert err.value.parameter == "sediment.bedload_exponent"
 
 
+@pytest.mark.parametrize("dp", [0.01, 0.005, 0.0025])
+def test_the_derived_drag_coefficient_reads_a_log_law_flow_as_the_log_law(dp):
+    """The conversion of C_D: over a flow with the rough log-law profile u = u*/kappa
+    ln(30 eta / k_s) (the standard profile over a rough bed, Soulsby 1997), the quadratic
+    drag with the C_D derived from the PVC's roughness and shear_height (0.0078) gives
+    rho_w u*^2 within 1 % at every dp (the particles sample the weighted mean of
+    ln(eta) over the 1-8 cm range; its midpoint error at dp <= z_ref / 2 is a few
+    tenths of a percent). The former C_D, Soulsby's 0.0025 for a depth-mean velocity
+    in deep water, reads a third of the stress: the companion that shows the check
+    can fail."""
+    from test_rheology import _log_law_water
+
+    from dam_scour.sediment.skeleton import bed_shear_stress, log_law_drag_coefficient
+
+    u_star, k_s = 0.05, 2.5 * 0.0035
+    x, z, u = _log_law_water(u_star, dp)
+    n, ncol = len(x), int(round(0.3 / dp))
+
+    def tau(c_d):
+        cols = [np.zeros(ncol) for _ in range(4)]
+        bed_shear_stress(x, z, u, np.zeros(n), np.full(n, 1000.0 * dp * dp),
+                         np.full(n, 1000.0), np.zeros(n, np.int32), np.ones(n, np.bool_),
+                         0, 0.0, dp, np.full(ncol, 0.1), np.zeros(ncol),
+                         int(round(0.02 / dp)), 0.02, k_s, 0.41, 1000.0, 0.25, 0.75,
+                         math.sqrt(c_d), *cols)
+        return cols[3][ncol // 2] / (1000.0 * u_star**2)
+
+    c_d = log_law_drag_coefficient(0.02, k_s, 0.41)
+    assert c_d == pytest.approx((0.41 / (math.log(30 * 0.02 / k_s) + 0.426)) ** 2, rel=1e-3)
+    assert tau(c_d) == pytest.approx(1.0, rel=0.01)
+    assert tau(0.0025) < 0.4
+    rp = Simulation(load_scene("study_case", ["sediment.bed_shear=quadratic_drag",
+                                              "barrier.height=0"], dp=0.025)).model.rheology
+    assert rp.drag_root == pytest.approx(math.sqrt(c_d), rel=1e-12)  # the scene's default
+
+
 def test_quadratic_drag_is_rho_cd_u_squared_whatever_the_profile():
     """The quadratic-drag bed shear stress of water moving at U over the wall law's range:
     rho_w C_D U^2 for a uniform U (to round-off) and for a sheared profile with the same

@@ -76,12 +76,21 @@ def surface_section(best):
     checks = s["case_checks"]
     z = float(stats.norm.ppf(0.5 + 0.5 * s["confidence"]))
     band = (s["value"] - z * s["value_std"], s["value"] + z * s["value_std"])
+    model = {"gp": "a Gaussian process", "quadratic": "a quadratic regression"}.get(
+        s["method"], s["method"])
     lines = ["## The optimal design from the response surface", "",
              f"**{s['statement']}**", "",
-             f"- The surface: {s['method']} over every run ({s['kernel']}), the noise of a "
-             f"case mean from the realizations' spread ({s['noise_source']}, s = "
-             f"{_mm(s['noise_std'])} mm). How to read it: docs/uncertainty.md.",
-             f"- Its least point: {_design(s['apron_length'], s['barrier_height'])}, "
+             f"- The surface: {model} over every run (kernel {s['kernel']}, length scales "
+             "in units of the grid's span), the noise of a case mean from the "
+             f"realizations' spread ({s['noise_source']}, s = {_mm(s['noise_std'])} mm). "
+             "How to read it: docs/uncertainty.md."]
+    for name in s.get("length_scale_at_lower_bound", []):
+        words = name.replace("_", " ")
+        lines.append(f"- Its length scale in {words} is at its lower bound: the grid's "
+                     f"values of {words} are too far apart for the surface to interpolate "
+                     f"between them, so more values of {words}, not more realizations, "
+                     "would narrow the optimum there.")
+    lines += [f"- Its least point: {_design(s['apron_length'], s['barrier_height'])}, "
              f"{with_interval(s['value'], *band, MM)} mm (mean and {pct} band);"
              f" no barrier is the optimum in {s['probability_no_barrier']:.0%} of the "
              f"posterior draws ({s['draws']}).",
@@ -94,9 +103,10 @@ def surface_section(best):
     if rec is not None:
         where = "interpolated, between the grid cases" if rec["interpolated"] else "a grid case"
         design = _design(rec["apron_length"], rec["barrier_height"])
+        saving = (f"; {rec['saving'] * 100:.0f} % less structure than the surface's least "
+                  "point" if rec["saving"] > 0 else "")
         lines.append(f"- Recommended by the surface: {design} ({where}): "
-                     f"{rec['standing']}; {rec['saving'] * 100:.0f} % less structure than "
-                     "the surface's least point.")
+                     f"{rec['standing']}{saving}.")
     follows = ("passes within its own interval at every case" if checks["follows_the_cases"]
                else "misses the interval of " + "; ".join(case_label(a, b) for a, b in
                                                           checks["missed"])

@@ -245,7 +245,11 @@ def recommended_case(best, samples, cost, confidence=0.95) -> dict:
            "difference": float(d), "difference_ci": [_finite(lo), _finite(hi)],
            "cost": c_key, "least_cost": c_best,
            "saving": (c_best - c_key) / c_best if c_best > 0 else 0.0,
-           "candidates": len(good), "to_settle": []}
+           "candidates": len(good), "to_settle": [],
+           # its chance of lying within the design margin of the best (None at K = 1)
+           "probability_within_margin": next(
+               (c["probability"] for c in best["probability_within_margin"]
+                if (c["apron_length"], c["barrier_height"]) == key), None)}
     if key == least:
         spread = pooled_std(samples)
         for other in sorted(samples, key=lambda k: structure_cost(*k, cost)):
@@ -300,7 +304,10 @@ def recommended_statement(best) -> str:
     least = case_label(best["apron_length"], best["barrier_height"])
     if rec["standing"] == "the least mean":
         others = rec["candidates"] - 1
-        text = (f"recommended: {label}, the least mean; " +
+        p = rec.get("probability_within_margin")
+        within = (f" (within +-{best['design_margin'] * 1000:g} mm of the best with "
+                  f"probability {p:.2f})" if p is not None else "")
+        text = (f"recommended: {label}, the least mean{within}; " +
                 (f"none of the {others} case(s) as good costs less" if others
                  else "no cheaper case is known to be as good"))
         settle = [c for c in rec.get("to_settle", []) if c["realizations"] is not None]

@@ -84,6 +84,17 @@ class Surface:
     def kernel_text(self):
         return str(self.gp.kernel_)
 
+    @property
+    def length_scales(self):
+        """{"apron_length": ..., "barrier_height": ...} of the squared exponential, in
+        units of the grid's span; None for the quadratic fallback."""
+        rbf = [k for k in (getattr(self.gp.kernel_, "k1", None),
+                           getattr(self.gp.kernel_, "k2", None)) if isinstance(k, RBF)]
+        if not rbf:
+            return None
+        scales = np.broadcast_to(np.asarray(rbf[0].length_scale, float), (2,))
+        return {"apron_length": float(scales[0]), "barrier_height": float(scales[1])}
+
 
 def _signal_kernel(method, variance_mm2):
     if method == "quadratic":
@@ -230,8 +241,15 @@ def posterior_summary(surface, design_margin, level, cost, confidence=0.95,
     ratios = _ratio(Ld, Hd)
     L_opt, H_opt = float(LL.ravel()[k_opt]), float(HH.ravel()[k_opt])
     region_pts = np.flatnonzero(in_region[:ng])
+    scales = surface.length_scales
     out = {
         "method": surface.method, "kernel": surface.kernel_text,
+        "length_scales": scales,
+        # a length scale at its lower bound: the grid's spacing in that direction is
+        # coarser than the surface's correlation, so between grid points it knows little
+        "length_scale_at_lower_bound": ([name for name, v in scales.items()
+                                         if v <= LENGTH_SCALE_BOUNDS[0] * 1.001]
+                                        if scales else []),
         "noise_std": math.sqrt(surface.noise_var), "noise_dof": surface.noise_dof,
         "noise_source": ("pooled realizations" if surface.noise_dof else
                          "fitted (one realization per case: no spread measured)"),

@@ -18,6 +18,7 @@ from dam_scour.sediment.rheology import (
     ferguson_church,
     soulsby_whitehouse_shields,
 )
+from dam_scour.sediment.skeleton import log_law_drag_coefficient
 
 
 @dataclass(frozen=True)
@@ -73,6 +74,16 @@ def critical_shields(sed, rho_w, mu_w, g_abs) -> float:
         return sed["critical_shields"]
     return soulsby_whitehouse_shields(sed["grain_diameter"], sed["density"] / rho_w,
                                       mu_w / rho_w, g_abs)
+
+
+def drag_coefficient(sed, kappa) -> float:
+    """C_D of the quadratic-drag bed shear stress: given, or (None) the log law's for the
+    velocity it multiplies, from the bed roughness and shear_height
+    (skeleton.log_law_drag_coefficient)."""
+    if sed["drag_coefficient"] is not None:
+        return sed["drag_coefficient"]
+    return log_law_drag_coefficient(sed["shear_height"],
+                                    sed["roughness_factor"] * sed["grain_diameter"], kappa)
 
 
 def critical_stress(sed, rho_w, mu_w, g_abs) -> float:
@@ -184,7 +195,7 @@ def build_model(values) -> Model:
             surface_smoothing=sed["surface_smoothing"], shear_height=sed["shear_height"],
             **shear_cover(sed),
             roughness=sed["roughness_factor"] * sed["grain_diameter"],
-            drag_root=(math.sqrt(sed["drag_coefficient"])
+            drag_root=(math.sqrt(drag_coefficient(sed, ph["von_karman"]))
                        if sed["bed_shear"] == "quadratic_drag" else 0.0),
             von_karman=ph["von_karman"],
             **settling(sed, rho_w, mu_w, abs(g), saturated))

@@ -131,9 +131,10 @@ SCHEMA = {
         "roughness_factor": _pos(2.5, hi=100.0),
         # the bed shear stress: the wall law above (log_law), or a quadratic drag
         # tau_b = rho_w C_D U^2 on the mean velocity U of the water over the same height
-        # range, no velocity profile assumed (quadratic_drag, C_D = drag_coefficient)
+        # range, no velocity profile assumed (quadratic_drag, C_D = drag_coefficient;
+        # None: the log law's C_D for that U, from roughness and shear_height)
         "bed_shear": Param("choice", "log_law", choices=("log_law", "quadratic_drag")),
-        "drag_coefficient": _pos(0.0025, hi=0.1),
+        "drag_coefficient": Param("float", None, lo=0.0, hi=0.1, optional=True),
         "critical_shields": Param("float", None, lo=0.0, hi=1.0, optional=True),
         # hysteresis of the hold (rigid): a released particle is held again only below
         # this speed (m/s) and with the flow's drive below hold_ratio of its strength

@@ -118,6 +118,27 @@ def wall_law_weight(eta, z_ref):
     return 1.0 + octaves if octaves < 0.0 else 1.0 - 0.5 * octaves
 
 
+def band_mean_log_height(z_ref, samples=20001) -> float:
+    """<ln(eta / z_ref)> over the wall law's height range, weighted by wall_law_weight,
+    for water spread evenly in height: 0.426, whatever z_ref (the range scales with it)."""
+    from scipy.integrate import trapezoid
+
+    eta = np.linspace(0.5 * z_ref, 4.0 * z_ref, samples)
+    w = np.array([wall_law_weight(e, z_ref) for e in eta])
+    return float(trapezoid(w * np.log(eta / z_ref), eta) / trapezoid(w, eta))
+
+
+def log_law_drag_coefficient(z_ref, k_s, kappa) -> float:
+    """The drag coefficient C_D of the quadratic-drag bed shear stress that matches the
+    rough-wall log law (u = u*/kappa ln(30 eta / k_s), Soulsby 1997) for the velocity it
+    multiplies: the weighted mean U over the wall law's range around z_ref, not a
+    depth mean. tau_b = rho_w C_D U^2 = rho_w u*^2 for a log-law flow gives
+    C_D = [kappa / (ln(30 z_ref / k_s) + <ln(eta / z_ref)>)]^2: 0.0078 for the PVC
+    (k_s = 8.75 mm) at z_ref = 2 cm. Soulsby's 0.0025 is a depth-mean velocity's C_D
+    over sand in a flow about 2 m deep."""
+    return (kappa / (math.log(30.0 * z_ref / k_s) + band_mean_log_height(z_ref))) ** 2
+
+
 @njit(cache=True)
 def bed_shear_stress(x, z, vx, vz, mass, rho, phase, is_fluid, water_phase, x_lo, dp,
                      surface, slope, n, z_ref, k_s, kappa, rho_w, cover_lo, cover_hi,
