@@ -70,8 +70,9 @@ def surface_section(best):
     """The optimal design and ratio from the response surface, with their intervals, and
     the design region; first on the page (after the closures' section)."""
     s = best.get("surface")
-    if s is None:
-        return []
+    if s is None or "case_checks" not in s:  # none, or a one-case study's note
+        return [] if s is None else ["## The response surface", "", s["statement"] + ".",
+                                     ""]
     pct = f"{s['confidence']:.0%}"
     checks = s["case_checks"]
     z = float(stats.norm.ppf(0.5 + 0.5 * s["confidence"]))

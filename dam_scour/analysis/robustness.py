@@ -227,6 +227,9 @@ def closure_surfaces(studies: dict, **surface_options) -> dict:
     per, inside = {}, []
     for name, ds in studies.items():
         summary, fields = study_surface(ds, **surface_options)
+        if "case_checks" not in summary:  # one case: no surface
+            return {"per_closure": {}, "common_region": None,
+                    "statement": summary["statement"]}
         summary["statement"] = surface_statement(summary)
         per[name] = {k: summary[k] for k in (
             "apron_length", "barrier_height", "ratio_L_over_H", "apron_length_ci",

@@ -19,6 +19,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+import xarray as xr
 from scipy import stats
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.gaussian_process import GaussianProcessRegressor
@@ -348,6 +349,11 @@ def study_surface(ds, name="max_scour_depth", instant=None, design_margin=0.002,
     from dam_scour.analysis.ensemble import case_samples
 
     samples = case_samples(figure_of_merit(ds, name, instant))
+    if len(samples) < 2:  # one case is a point, not a surface: say so, in both files
+        text = "no response surface: the study has one case"
+        return ({"statement": text, "cases": len(samples)},
+                xr.Dataset(attrs={"title": text, "Conventions": "CF-1.8",
+                                  "history": _history()}))
     surface = fit_surface(samples, method, seed)
     summary, fields = posterior_summary(surface, design_margin, level, cost, confidence,
                                         points, n_draws, seed)
@@ -357,10 +363,13 @@ def study_surface(ds, name="max_scour_depth", instant=None, design_margin=0.002,
     return summary, surface_dataset(fields, summary, rows, name, ds.attrs)
 
 
+def _history():
+    return (f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')} "
+            "dam_scour response surface of the study database")
+
+
 def surface_dataset(fields, summary, loo_rows, name, study_attrs=None):
     """The surface on its fine grid as a CF dataset (results/surface.nc)."""
-    import xarray as xr
-
     grid = ("apron_length", "barrier_height")
     coords = {"apron_length": ("apron_length", fields["L"],
                                {"units": "m", "long_name": "apron length"}),
@@ -413,8 +422,7 @@ def surface_dataset(fields, summary, loo_rows, name, study_attrs=None):
                  design_margin_m=summary["design_margin"],
                  region_level=summary["region_level"], confidence=summary["confidence"])
     attrs.setdefault("Conventions", "CF-1.8")
-    attrs["history"] = (f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')}"
-                        " dam_scour response surface of the study database")
+    attrs["history"] = _history()
     out.attrs.update(attrs)
     return out
 

@@ -21,7 +21,8 @@ s = p.surface
 best["surface"], fields = study_surface(
     ds, p.figure_of_merit, p.instant, p.design_margin, p.design_probability, dict(p.cost),
     p.confidence, s["method"], s["points"], s["draws"], s["seed"])
-best["surface"]["statement"] = surface_statement(best["surface"])
+if "case_checks" in best["surface"]:  # a surface was fitted (two cases or more)
+    best["surface"]["statement"] = surface_statement(best["surface"])
 write_study(fields, sm.output.surface)
 with open(sm.output.optimum, "w") as f:
     json.dump(best, f, indent=2)
