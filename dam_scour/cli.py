@@ -39,7 +39,7 @@ def cmd_run(args):
     _threads(args.threads)
     execute(args.scene, args.out, args.set or (), args.dp, args.t_end,
             progress=not args.no_progress, snapshots=args.snapshots,
-            frame_interval=args.frame_interval)
+            frame_interval=args.frame_interval, allow_long=args.allow_long)
     return 0
 
 
@@ -217,6 +217,9 @@ def parser():
     run.add_argument("--frame-interval", type=positive_float, metavar="S",
                      help="with --snapshots: one snapshot every S s of physical time "
                           "(default: at every output of the scene)")
+    run.add_argument("--allow-long", action="store_true",
+                     help="run even when the estimated cost exceeds 20 study-case runs "
+                          "(the estimate is printed before every run)")
     run.set_defaults(func=cmd_run)
     b = sub.add_parser("bench", help="time the solver on a scene (JIT excluded, median of "
                                      "repeats)")

@@ -22,6 +22,8 @@ from pathlib import Path
 
 from tqdm.contrib.logging import logging_redirect_tqdm
 
+from dam_scour.cost import check as check_cost
+from dam_scour.cost import estimate
 from dam_scour.diagnostics import Recorder
 from dam_scour.engine.precompile import ensure_cached, reassociating_kernels
 from dam_scour.engine.simulation import Simulation
@@ -226,10 +228,12 @@ def clear_results(out: Path):
 
 
 def execute(scene_name, out, overrides=(), dp=None, t_end=None, progress=False,
-            snapshots=False, frame_interval=None) -> Run:
+            snapshots=False, frame_interval=None, allow_long=False) -> Run:
     """Run one scene and write out/run.nc and out/scene.resolved.yaml (and, with
     snapshots, out/particles/*.vtu with their ParaView time series out/particles.pvd:
-    at every output, or every frame_interval s where given)."""
+    at every output, or every frame_interval s where given). Its cost is estimated and
+    logged before it computes; a run past cost.LONG_RUN_FACTOR study-case runs is
+    refused unless allow_long."""
     if frame_interval is not None and not (math.isfinite(frame_interval)
                                            and frame_interval > 0):
         raise InputError("--frame-interval", f"must be a time > 0 s, got {frame_interval:g}")
@@ -237,6 +241,12 @@ def execute(scene_name, out, overrides=(), dp=None, t_end=None, progress=False,
         raise InputError("--frame-interval", "takes effect with --snapshots")
     out = check_output_dir(out)
     run = start(scene_name, overrides, dp, t_end)  # input errors surface here
+    import numba
+
+    run.sim.prime()  # the state at t = 0, whose stable step gives the cost
+    cost = estimate(run.sim, run.t_end)
+    log.info("%s", cost.text(numba.get_num_threads()))
+    check_cost(cost, allow_long, threads=numba.get_num_threads())
     check_free_space(out, run, snapshots, frame_interval)
     created = not out.exists()
     out.mkdir(parents=True, exist_ok=True)

@@ -49,6 +49,9 @@ refine: {mode: surface, cases: 2, max_height_mm: 50}
 profile_time: 1.8                    # s; Fig 7 bed profiles (before the reflected wave)
 snapshot_times: [1.2, 1.8]           # s; Fig 5/6 snapshots
 threads_per_case: 1
+# a run estimated past 20 runs of this study's dp (a finer dp, a slip of unit) is refused
+# unless this is true (dam_scour/cost.py)
+allow_long_runs: false
 # compiled kernels of the jobs (NUMBA_CACHE_DIR): on a cluster, a folder every node
 # can write; the installed package's own folder may be read-only there
 numba_cache_dir: .snakemake/numba_cache

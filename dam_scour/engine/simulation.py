@@ -60,6 +60,7 @@ class Simulation:
         self.force_evaluations = 0
         self.dt_initial = None
         self.evaluated_state = False  # leapfrog: the last evaluation saw the state as it is
+        self.primed = False  # the evaluation at t = 0 done (prime), once per run
         self.dt_min = math.inf
         self.dt_max = 0.0
         self.criterion_counts = dict.fromkeys(CRITERIA, 0)
@@ -126,12 +127,15 @@ class Simulation:
         """One evaluation at t = 0 so that c_v, p' and the rheology exist before the
         first output (not counted: a Symplectic step still makes its own two; the
         leapfrog's first step starts from it)."""
+        if self.primed:
+            return
         self.sort()
         if self.sediment is not None:
             self.sediment.prime(self.p)
         self.evaluate()
         self.force_evaluations -= 1
         self.evaluated_state = True
+        self.primed = True
 
     def stable_dt(self):
         p, m = self.p, self.model

@@ -130,6 +130,10 @@ properties:
     items: {type: number, minimum: 0}
     minItems: 1
     description: instants of the snapshots of Fig 5/6 (s)
+  allow_long_runs:
+    type: boolean
+    default: false
+    description: "run a case whose estimated cost exceeds 20 runs of the default study's (the solver refuses it otherwise: dam_scour/cost.py)"
   threads_per_case:
     type: integer
     minimum: 1

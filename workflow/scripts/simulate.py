@@ -15,4 +15,5 @@ logging.info("kernel cache %s (numba_cache_dir: %s)", os.environ["NUMBA_CACHE_DI
              p.numba_cache)
 execute(p.scene, Path(sm.output.run).parent, p.overrides, dp=p.dp, t_end=p.t_end,
         snapshots=getattr(p, "snapshots", False),
-        frame_interval=getattr(p, "frame_interval", None))
+        frame_interval=getattr(p, "frame_interval", None),
+        allow_long=sm.config.get("allow_long_runs", False))
