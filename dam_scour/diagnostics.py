@@ -5,7 +5,7 @@ import math
 import numpy as np
 
 from dam_scour.engine.kernel import kernel_array
-from dam_scour.scene.geometry import SEDIMENT, WATER
+from dam_scour.phases import SEDIMENT, WATER
 from dam_scour.sediment.bed import BedSurface
 from dam_scour.sediment.yielding import (
     BEDLOAD_ABS,

@@ -16,8 +16,8 @@ import math
 import numpy as np
 import pytest
 
+from dam_scour.phases import SEDIMENT
 from dam_scour.run import start
-from dam_scour.scene.geometry import SEDIMENT
 
 LENGTH = 0.1  # m, the scene's column.length
 

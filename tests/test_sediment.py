@@ -13,8 +13,8 @@ from helpers import mpm_bulk_flux_pvc
 from dam_scour.diagnostics import Recorder, front_position
 from dam_scour.engine.simulation import Simulation
 from dam_scour.errors import InputError
+from dam_scour.phases import SEDIMENT
 from dam_scour.scene import Scene, apply_override, load_scene, resolve_path
-from dam_scour.scene.geometry import SEDIMENT
 from dam_scour.sediment.yielding import RELEASES
 
 

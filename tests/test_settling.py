@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from dam_scour.engine.simulation import Simulation
+from dam_scour.phases import SEDIMENT, WATER
 from dam_scour.scene import load_scene
-from dam_scour.scene.geometry import SEDIMENT, WATER
 from dam_scour.sediment.rheology import ferguson_church
 from dam_scour.sediment.settling import EXCHANGED, hindered_velocity, settling_pairs
 

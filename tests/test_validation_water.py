@@ -123,8 +123,8 @@ def test_water_hammer_on_the_floor(v):
     hit, whatever dp: at the study's c0 and speeds it is the 4-6 % single-particle peak
     of the density error (tests/test_stability.py)."""
     from dam_scour.engine.simulation import Simulation
+    from dam_scour.phases import WATER
     from dam_scour.scene import load_scene
-    from dam_scour.scene.geometry import WATER
 
     c0 = 20.0
     sim = Simulation(load_scene("still_water", ["physics.gravity=0", f"physics.sound_speed={c0}",

@@ -15,8 +15,8 @@ import numpy as np
 
 from dam_scour.engine.simulation import Simulation
 from dam_scour.errors import InputError, StabilityError
+from dam_scour.phases import SEDIMENT
 from dam_scour.run import start
-from dam_scour.scene.geometry import SEDIMENT
 from dam_scour.sediment.bedload_laws import bedload_flux
 
 # the states, in the order of the hold/release pass's own tests

@@ -27,6 +27,8 @@ from numba.np import numpy_support
 log = logging.getLogger(__name__)
 
 WARM_UP_STEPS = 2  # the steps that call every reassociating kernel once
+# the child's module, in the run layer above the engine (it builds a run from a scene)
+CHILD = "dam_scour.compile_kernels"
 
 
 class Kernels(NamedTuple):
@@ -73,7 +75,7 @@ def ensure_cached(scene_yaml: str, kernels) -> None:
     with tempfile.TemporaryDirectory(prefix="dam_scour_precompile.") as tmp:
         scene = Path(tmp) / "scene.yaml"
         scene.write_text(scene_yaml)
-        child = subprocess.Popen([sys.executable, "-m", __name__, str(scene)],
+        child = subprocess.Popen([sys.executable, "-m", CHILD, str(scene)],
                                  stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                  stderr=subprocess.PIPE, text=True)
         try:
@@ -86,16 +88,3 @@ def ensure_cached(scene_yaml: str, kernels) -> None:
         log.warning("the kernels could not be compiled into Numba's cache (%s): this run "
                     "compiles its own, and its last digits may differ from a cached run's",
                     (err or "").strip().splitlines()[-1:] or "not writable")
-
-
-def main(scene_file):
-    from dam_scour.run import start
-
-    sim = start(scene_file, precompile=False).sim
-    sim.prime()
-    for _ in range(WARM_UP_STEPS):
-        sim.step()
-
-
-if __name__ == "__main__":
-    main(sys.argv[1])

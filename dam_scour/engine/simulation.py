@@ -29,7 +29,8 @@ from dam_scour.engine.integrator import (
 from dam_scour.engine.neighbours import NeighbourList, search_radius
 from dam_scour.engine.particles import Particles
 from dam_scour.errors import StabilityError
-from dam_scour.scene.geometry import WATER, build, perturbed
+from dam_scour.phases import WATER
+from dam_scour.scene.geometry import build, perturbed
 from dam_scour.scene.model import build_model
 from dam_scour.sediment.closures import SedimentClosures
 

@@ -19,10 +19,8 @@ from matplotlib.path import Path
 from dam_scour.case import MIN_PARTICLES, on_lattice, spans_min_particles
 from dam_scour.engine.kernel import smoothing_length
 from dam_scour.errors import InputError
+from dam_scour.phases import PHASES, SEDIMENT, WATER  # noqa: F401 (importable from here too)
 
-WATER = 0
-SEDIMENT = 1
-PHASES = {"water": WATER, "sediment": SEDIMENT}
 _TOL = 1e-9
 
 

@@ -10,7 +10,8 @@ from dam_scour.engine.eos import tait_b
 from dam_scour.engine.forces import ForceParams
 from dam_scour.engine.kernel import alpha_d, smoothing_length
 from dam_scour.errors import InputError
-from dam_scour.scene.geometry import SEDIMENT, has_water, rest_density
+from dam_scour.phases import SEDIMENT
+from dam_scour.scene.geometry import has_water, rest_density
 from dam_scour.sediment.bedload_laws import LAWS, POWER
 from dam_scour.sediment.rheology import (
     RheologyParams,

@@ -14,7 +14,7 @@ import time as wallclock
 
 import numpy as np
 
-from dam_scour.scene.geometry import SEDIMENT, WATER
+from dam_scour.phases import SEDIMENT, WATER
 from dam_scour.sediment.rheology import sediment_viscosity
 from dam_scour.sediment.settling import Settling
 from dam_scour.sediment.skeleton import (
