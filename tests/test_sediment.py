@@ -70,7 +70,10 @@ def test_settled_bed_stays_and_carries_buoyant_weight(water_depth, unyielded):
     """Case 5: 1 s of a still saturated bed under still water: the bed surface moves
     less than 0.25 dp and p' = (rho_sat - rho_w) g (z_top - z) within 10 % below the
     top two layers, for two water depths, with either treatment of unyielded sediment
-    (rigid: nothing in a still bed yields, so every sediment particle stays held)."""
+    (rigid: nothing in a still bed yields, so every sediment particle stays held). The
+    buoyant weight is worked from the published grain, not read from the model: the
+    PVC of Fraccarollo & Capart (2002), rho_s = 1540 kg/m3, n = 0.40, so
+    rho_sat - rho_w = (1 - n)(rho_s - rho_w) = 324 kg/m3."""
     over = [f"water_layer.depth={water_depth}", f"sediment.unyielded={unyielded}"]
     sim0 = Simulation(load_scene("settled_bed", over))
     dp = sim0.model.dp
@@ -80,7 +83,9 @@ def test_settled_bed_stays_and_carries_buoyant_weight(water_depth, unyielded):
     assert np.abs(surface_profile(p, dp, 0.5) - top0).max() < 0.25 * dp
     z_top = sim.scene.get("sediment_layer.thickness")
     s = sediment(p)
-    expected = (sim.model.rho0[SEDIMENT] - 1000.0) * 9.81 * (z_top - p.z[s])
+    buoyant = (1.0 - 0.40) * (1540.0 - 1000.0)
+    assert sim.model.rho0[SEDIMENT] - 1000.0 == pytest.approx(buoyant)  # the model agrees
+    expected = buoyant * 9.81 * (z_top - p.z[s])
     deep = (z_top - p.z[s]) > 2 * dp
     rel = np.abs(p.p_eff[s][deep] / expected[deep] - 1.0)
     assert rel.max() < 0.10
