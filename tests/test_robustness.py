@@ -137,7 +137,10 @@ def test_robust_claims_pool_the_closures():
     robust = robust_claims(_claims(rows).assign(holds_if="negative"))
     assert robust.robust.iloc[0] == HOLDS_EVERYWHERE
     assert robust.pooled_verdict.iloc[0] == "holds for a further closure"
-    assert robust.prediction_high.iloc[0] < 0 < robust.prediction_high.iloc[0] + 5
+    # a further closure's interval is wider than the five seen (they scatter by more
+    # than their +-1 mm errors, so tau > 0 and t(3) = 3.18 widens it): it spans -6 to -3
+    assert robust.tau.iloc[0] > 0
+    assert robust.prediction_low.iloc[0] < -6.0 and -3.0 < robust.prediction_high.iloc[0]
     rows[-1] = ("c4", claim, "L = 0.5 m", 8.0, "refuted")
     robust = robust_claims(_claims(rows).assign(holds_if="negative"))
     assert robust.robust.iloc[0] == DEPENDS and robust.pooled_verdict.iloc[0] == NR

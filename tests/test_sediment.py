@@ -192,12 +192,14 @@ def test_face_steeper_than_phi_fails_and_comes_to_rest_near_phi():
     assert REST_BAND[0] <= angle <= REST_BAND[1], angle
     # run.nc's face diagnostic: the built face at the start, within the lattice's
     # staircase (each end of the 25 mm width off the face by up to dp / 2), then under
-    # phi + 10 deg at rest, the yardstick of a face that cannot stand
+    # phi + 10 deg at rest, the yardstick of a face that cannot stand, and no gentler
+    # than the band the whole face rests in (the steepest stretch of a face is at least
+    # as steep as the face; measured 37.5 deg against the face's angle in the band)
     steepest = series(rec, "steepest_face_angle")
     tan0, stair = math.tan(math.radians(PHI + 15.0)), 0.005 / 0.025
     assert math.degrees(math.atan(tan0 - stair)) <= steepest[0] <= math.degrees(
         math.atan(tan0 + stair)), steepest[0]
-    assert steepest[-1] < PHI + 10.0, steepest[-1]
+    assert REST_BAND[0] <= steepest[-1] < PHI + 10.0, steepest[-1]
 
 
 def test_face_diagnostic_reads_the_built_slope():

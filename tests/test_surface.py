@@ -8,14 +8,13 @@ from scipy import stats
 from test_ensemble import H, L, study
 
 from dam_scour.analysis.database import optimum, realizations_to_settle, structure_cost
-from dam_scour.analysis.ensemble import compare
+from dam_scour.analysis.ensemble import compare, pooled_variance
 from dam_scour.analysis.numbers import decimals, interval, with_interval
 from dam_scour.analysis.refinement import lattice_candidates, lattice_step_mm
 from dam_scour.analysis.surface import (
     case_checks,
     fit_surface,
     place_cases,
-    pooled_variance,
     posterior_summary,
 )
 
@@ -98,8 +97,10 @@ def test_the_cross_validated_error_is_calibrated_on_a_smooth_surface():
     for seed in range(10):
         rows, summary = case_checks(fit_surface(bowl_samples(300 + seed), "gp", seed))
         z += [r["z"] for r in rows]
+        # the pooled spread over 15 cases x 2 dof has a relative standard error of
+        # 1 / sqrt(2 x 30) = 13 %: within 40 % (three of them) of the true 4 mm / sqrt(3)
         assert summary["rmse"] > 0 and summary["realizations_sem_rms"] == pytest.approx(
-            SPREAD / np.sqrt(K), rel=0.6)
+            SPREAD / np.sqrt(K), rel=0.4)
     assert 0.5 < np.var(z) < 2.0, np.var(z)
 
 

@@ -12,7 +12,7 @@ import xarray as xr
 from scipy import stats
 
 from dam_scour.analysis.database import case_table, recommended_statement
-from dam_scour.analysis.numbers import interval, with_interval
+from dam_scour.analysis.numbers import interval, value_at, with_interval
 from dam_scour.analysis.robustness import NOT_POOLED
 from dam_scour.case import case_label
 
@@ -53,7 +53,7 @@ def claims_table(claims):
     lines = ["| claim | case | effect | interval | verdict |", "|---|---|---|---|---|"]
     for r in claims.itertuples():
         lo, hi = (None, None) if pd.isna(r.ci_low) else (float(r.ci_low), float(r.ci_high))
-        value = with_interval(float(r.value), lo, hi, default=2).split(" (")[0]
+        value = value_at(float(r.value), lo, hi, default=2)
         span = interval(lo, hi, default=2)
         if getattr(r, "test", "difference") == "equivalence":
             span += " (90 %, two one-sided tests)"

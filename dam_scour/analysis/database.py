@@ -22,6 +22,7 @@ from dam_scour.analysis.ensemble import (
     equivalence_interval,
     equivalent,
     indistinguishable,
+    pooled_variance,
     probability_least,
     probability_within_margin,
     t_interval,
@@ -267,11 +268,7 @@ def recommended_case(best, samples, cost, confidence=0.95) -> dict:
 
 def pooled_std(samples) -> float:
     """The realizations' standard deviation pooled over the cases (NaN with K = 1)."""
-    dof = sum(v.size - 1 for v in samples.values())
-    if dof <= 0:
-        return float("nan")
-    return float(np.sqrt(sum((v.size - 1) * v.var(ddof=1) for v in samples.values()
-                             if v.size > 1) / dof))
+    return float(np.sqrt(pooled_variance(samples)[0]))
 
 
 def realizations_to_settle(difference, spread, margin, confidence=0.95, most=1000,

@@ -80,6 +80,16 @@ def case_samples(values):
     return out
 
 
+def pooled_variance(samples):
+    """The realizations' variance pooled over the cases, sum (K_i - 1) s_i^2 / sum
+    (K_i - 1), and its degrees of freedom (0 where no case has two realizations)."""
+    dof = sum(v.size - 1 for v in samples.values() if v.size > 1)
+    if dof == 0:
+        return np.nan, 0
+    ss = sum((v.size - 1) * v.var(ddof=1) for v in samples.values() if v.size > 1)
+    return float(ss / dof), int(dof)
+
+
 def mean_draws(samples, n_draws=10000, seed=0):
     """Draws of every case's true mean given its K realizations: the sample mean plus
     s / sqrt(K) times a Student-t variate of K - 1 degrees of freedom, the posterior of

@@ -23,9 +23,17 @@ def with_interval(value, low, high, scale=1.0, default=1):
     if not _finite(value):
         return "-"
     if not (_finite(low) and _finite(high)):
-        return f"{value * scale:.{default}f}"
-    d = decimals(0.5 * (high - low) * scale, default)
-    return f"{value * scale:.{d}f} ({low * scale:.{d}f} to {high * scale:.{d}f})"
+        return value_at(value, low, high, scale, default)
+    return f"{value_at(value, low, high, scale, default)} ({interval(low, high, scale, default)})"
+
+
+def value_at(value, low, high, scale=1.0, default=1):
+    """The value alone, to the precision of its interval (`default` places without one)."""
+    if not _finite(value):
+        return "-"
+    ok = _finite(low) and _finite(high)
+    d = decimals(0.5 * (high - low) * scale, default) if ok else default
+    return f"{value * scale:.{d}f}"
 
 
 def interval(low, high, scale=1.0, default=1):

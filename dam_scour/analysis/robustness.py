@@ -17,6 +17,13 @@ import xarray as xr
 
 from dam_scour.analysis.claims import NOT_RESOLVED, claims_table
 from dam_scour.analysis.database import case_table, optimum
+from dam_scour.analysis.surface import (
+    MM,
+    range_text,
+    region_summary,
+    study_surface,
+    surface_statement,
+)
 from dam_scour.case import case_label
 
 HOLDS_EVERYWHERE = "holds under every closure"
@@ -216,14 +223,6 @@ def closure_surfaces(studies: dict, **surface_options) -> dict:
     point and ratio with their intervals and its design region, and the region common
     to every closure (the fine-grid points inside every closure's region; None where
     none is)."""
-    from dam_scour.analysis.surface import (
-        MM,
-        range_text,
-        region_summary,
-        study_surface,
-        surface_statement,
-    )
-
     per, inside = {}, []
     for name, ds in studies.items():
         summary, fields = study_surface(ds, **surface_options)

@@ -25,6 +25,9 @@ from sklearn.exceptions import ConvergenceWarning
 from sklearn.gaussian_process import GaussianProcessRegressor
 from sklearn.gaussian_process.kernels import RBF, ConstantKernel, DotProduct, WhiteKernel
 
+from dam_scour.analysis.database import figure_of_merit, structure_cost
+from dam_scour.analysis.ensemble import case_samples, pooled_variance
+from dam_scour.analysis.numbers import decimals
 from dam_scour.errors import InputError
 
 MM = 1000.0  # the surface is fitted in mm, so that its kernel bounds read in mm^2
@@ -34,16 +37,6 @@ METHODS = ("gp", "quadratic")
 # followed, up to ten spans (a plane)
 LENGTH_SCALE_BOUNDS = (0.1, 10.0)
 SIGNAL_BOUNDS_MM2 = (1e-2, 1e4)
-
-
-def pooled_variance(samples):
-    """The realizations' variance pooled over the cases, sum (K_i - 1) s_i^2 / sum
-    (K_i - 1), and its degrees of freedom (0 where no case has two realizations)."""
-    dof = sum(v.size - 1 for v in samples.values() if v.size > 1)
-    if dof == 0:
-        return math.nan, 0
-    ss = sum((v.size - 1) * v.var(ddof=1) for v in samples.values() if v.size > 1)
-    return float(ss / dof), int(dof)
 
 
 @dataclass
@@ -298,10 +291,6 @@ def region_summary(L, H, idx, ng):
             "includes_no_barrier": bool(np.any(H[idx] <= 0.0))}
 
 
-def structure_cost(L, H, cost):
-    return float(cost["per_m_apron"]) * L + float(cost["per_m_barrier_height"]) * H
-
-
 def surface_recommended(L, H, mean, p_within, k_opt, level, cost, cases, axes):
     """The cheapest point of the design region by the cost rule (the smaller mean on a
     tie); where the region is empty, the surface's least point. `interpolated`: the
@@ -330,24 +319,10 @@ def surface_recommended(L, H, mean, p_within, k_opt, level, cost, cases, axes):
             "saving": (c_opt - c) / c_opt if c_opt > 0 else 0.0}
 
 
-def common_region(fields_by_closure):
-    """The points in the design region of every closure's surface (their fields on the
-    same fine grid): a boolean (nL, nH) array, or None where the grids differ."""
-    masks = []
-    for fields in fields_by_closure.values():
-        masks.append(fields["probability_within_margin"] >= fields["level"])
-    if not masks or any(m.shape != masks[0].shape for m in masks):
-        return None
-    return np.logical_and.reduce(masks)
-
-
 def study_surface(ds, name="max_scour_depth", instant=None, design_margin=0.002,
                   level=0.9, cost=None, confidence=0.95, method="gp", points=(41, 41),
                   n_draws=2000, seed=0):
     """The surface of a study database: (summary for optimum.json, surface dataset)."""
-    from dam_scour.analysis.database import figure_of_merit
-    from dam_scour.analysis.ensemble import case_samples
-
     samples = case_samples(figure_of_merit(ds, name, instant))
     if len(samples) < 2:  # one case is a point, not a surface: say so, in both files
         text = "no response surface: the study has one case"
@@ -433,8 +408,6 @@ def range_text(pair, scale, unit, open_end="no barrier"):
     lo, hi = pair
     if lo is None and hi is None:
         return open_end
-    from dam_scour.analysis.numbers import decimals
-
     finite = [v for v in (lo, hi) if v is not None]
     d = decimals(0.5 * (max(finite) - min(finite)) * scale, 0) if len(finite) == 2 else 0
     lo_t = f"{lo * scale:.{d}f}" if lo is not None else open_end
