@@ -8,8 +8,6 @@ otherwise run on silently for hours at the viscous time step.
 import math
 from dataclasses import dataclass
 
-from dam_scour.errors import InputError
-
 # the default study's run, study_case at dp = 25/3 mm to t_end = 2 s: 8 910 particles and
 # 17 260 steps (median of a default study's 45 runs), the unit a run's cost is stated in
 REFERENCE_PARTICLE_STEPS = 8.91e3 * 1.726e4
@@ -22,6 +20,9 @@ LONG_RUN_FACTOR = 20.0
 # up and its viscous signal shortens the step. Measured on the study case at dp 25/3 mm:
 # 17 260 steps against 15 700 from the start's step (1.07 at dp 25 mm over 0.3 s)
 STEP_GROWTH = 17.26e3 / 15.7e3
+# the particle spacing of that run (m): a run's particle-steps go as dp^-3 (dp^-2
+# particles, dp^-1 steps at the acoustic limit)
+REFERENCE_DP = 0.025 / 3
 # particle-steps per second on one thread of the 2-core CI-class machine (`python -m
 # dam_scour bench --scene study_case --dp 0.008333 --threads 1`: 2.5-3.8 M, busy to idle):
 # the slow end, so that the estimate errs long
@@ -94,6 +95,8 @@ def check(cost: Estimate, allow_long=False, factor=LONG_RUN_FACTOR, threads=1):
     """Refuse (InputError naming --allow-long) a run costlier than `factor` study-case
     runs, or whose simulated second costs `factor` times a study-case run's, saying which
     time-step limit makes it so."""
+    from dam_scour.errors import InputError  # here: the workflow reads this module alone
+
     if allow_long:
         return
     if cost.study_runs > factor:
@@ -106,3 +109,24 @@ def check(cost: Estimate, allow_long=False, factor=LONG_RUN_FACTOR, threads=1):
     raise InputError("--allow-long", f"{cost.text(threads)}: {why}; "
                                      f"{CRITERION_CAUSE[cost.criterion]} Pass --allow-long "
                                      "to run it anyway")
+
+
+def study_core_hours(runs, dp, t_end) -> float:
+    """The core-hours of `runs` study-case runs at dp to t_end, scaled from the reference
+    run (dp^-3, t_end) at the slow end of the reference machine's rate: what the
+    workflow's dry run states before a study starts. Standard library only: the workflow
+    reads this module while it parses."""
+    particle_steps = (REFERENCE_PARTICLE_STEPS * (REFERENCE_DP / dp) ** 3
+                      * t_end / REFERENCE_T_END)
+    return runs * particle_steps / PARTICLE_STEPS_PER_S / 3600.0
+
+
+def study_cost_text(runs, dp, t_end, cores=None) -> str:
+    """The dry run's line; the wall time where the local cores are known (a cluster
+    run's are not)."""
+    hours = study_core_hours(runs, dp, t_end)
+    wall = (f", {_duration(3600.0 * hours / cores)} on {cores} core(s)"
+            if isinstance(cores, int) and cores > 0 else "")
+    return (f"estimated cost: {runs} runs at dp = {dp * 1000:.3g} mm to {t_end:g} s, about "
+            f"{hours:.2g} core-hours{wall} at {PARTICLE_STEPS_PER_S / 1e6:g} M "
+            "particle-steps/s a core")

@@ -125,6 +125,14 @@ closures:
 # finest levels, 12.5 / 8.33 / 5 mm (ratios 1.5 and 1.67): it divides their difference
 # by r^p - 1, so close levels (6.25 / 5 mm, r = 1.25) amplify the realizations' noise
 # (docs/uncertainty.md).
+# The flume check (snakemake --cores 2 flume_check; docs/validation.md): measured runs of
+# Meyer-Peter & Mueller (1948) as the uniform_flume scene. The nine light-material runs
+# (rho_s = 1250 kg/m3) and seven sand runs of the same 5.2 mm grain, Shields stress
+# 0.07-0.17; run IDs of dam_scour/data/meyer_peter_muller_1948_flume_runs.csv
+flume:
+  runs: [1076, 1077, 1078, 1079, 1080, 1081, 1082, 1083, 1084,
+         1059, 1060, 1074, 1061, 1071, 1063, 1073]
+  dp: 0.005
 convergence:
   cases: [[500, 25], [500, 0]]        # [apron length, barrier height] in mm
   realizations: 3                     # K per level: the ensemble spread beside the GCI

@@ -202,7 +202,9 @@ def test_the_resolved_scene_reproduces_its_run(tmp_path):
     assert a.attrs["n_steps"] == b.attrs["n_steps"] > 0
     for name in a.data_vars:
         np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
-    assert float(a.max_scour_depth_history.max()) > 0  # a run that moved the bed
+    # a run that moved: the water front advanced (0.1 s is before the surge reaches the
+    # bed at this dp, so the bed itself is still at rest)
+    assert float(a.front_position[-1]) > float(a.front_position[0])
 
 
 def test_a_warning_is_one_line(tmp_path):

@@ -12,6 +12,7 @@ from dam_scour.cost import (
     Estimate,
     check,
     estimate,
+    study_core_hours,
 )
 from dam_scour.errors import InputError
 from dam_scour.run import start
@@ -80,3 +81,13 @@ def test_allow_long_lets_a_long_run_through():
             check(cost)
         assert err.value.parameter == "--allow-long"
         check(cost, allow_long=True)
+
+
+def test_a_study_s_core_hours_scale_from_the_reference_run():
+    """Checks the implementation only: the study's estimate is the reference run's
+    particle-steps at the reference rate, a run's particle-steps going as dp^-3 (dp^-2
+    particles, dp^-1 acoustic steps) and as t_end."""
+    from dam_scour.cost import PARTICLE_STEPS_PER_S, REFERENCE_DP
+    one = REFERENCE_PARTICLE_STEPS / PARTICLE_STEPS_PER_S / 3600.0
+    assert study_core_hours(1, REFERENCE_DP, 2.0) == pytest.approx(one)
+    assert study_core_hours(45, REFERENCE_DP / 2, 1.0) == pytest.approx(45 * 8 * one / 2)

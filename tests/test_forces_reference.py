@@ -150,7 +150,7 @@ def solver_loop(c, prm, period, skin=0.05):
              "ghost_vx_out", "ghost_vz_out", "cv")
     out = {k: np.full(n, np.nan) for k in names}
     interact(s["x"], s["z"], s["vx"], s["vz"], s["rho"], s["press"], s["mu"], shown, RHO0,
-             nl.table, nl.count, grid, prm, *(out[k] for k in names))
+             nl.table, nl.count, np.arange(n), grid, prm, *(out[k] for k in names))
     back = np.empty_like(order)
     back[order] = np.arange(n)
     return {k: v[back] for k, v in out.items()}

@@ -427,6 +427,10 @@ def test_default_profile_schedules_fifteen_cases_times_k(tmp_path):
     # 45 one-thread runs on 2 cores: 22 pairs, and the last run of the list alone on
     # both cores instead of on one (fill_last_round)
     r = snakemake(project, "-n", "--cores", "2")  # a dry run takes no cores from the profile
+    # the study's cost stated before it starts: 45 runs of the reference run (dam_scour/
+    # cost.py) at its 61.5 s each, 0.77 core-hours
+    assert "estimated cost: 45 runs at dp = 8.33 mm to 2 s, about 0.77 core-hours" in \
+        r.stdout + r.stderr
     jobs = re.findall(r"rule simulate:\n((?:\s+.*\n)+)", r.stdout)
     two = [j for j in jobs if re.search(r"^\s*threads: 2$", j, re.M)]
     assert len(jobs) == 45 and len(two) == 1

@@ -1,7 +1,8 @@
 """docs/validation.md: the validation records of runs too long for the test suite (the
-resolution ladder, the paper resolution, the time-step knob), rendered from the CSV
-files of docs/validation/ with the verdicts this package computes from them, and the
-onset of motion against the packaged incipient-motion observations (analysis/onset.py). The page is
+resolution ladder, the paper resolution, the time-step knob, the flume runs), rendered
+from the CSV files of docs/validation/ with the verdicts this package computes from
+them, and the onset of motion against the packaged incipient-motion observations
+(analysis/onset.py). The page is
 never edited by hand: `snakemake --cores 2 docs/validation.md` writes it, and a test
 checks that it matches its records.
 """
@@ -11,12 +12,13 @@ from pathlib import Path
 
 import pandas as pd
 
+from dam_scour.analysis.flume import flume_section
 from dam_scour.analysis.onset import materials_of_scenes, onset_section
 from dam_scour.analysis.verdicts import ladder_steps
 from dam_scour.case import Case, case_label
 
 MM = 1000.0
-RECORDS = ("ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv")
+RECORDS = ("ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv", "flume_runs.csv")
 
 
 def _mm(v, digits=1):
@@ -103,4 +105,5 @@ def validation_page(folder) -> str:
     lines += paper_section(pd.read_csv(folder / "paper_run.csv"))
     lines += knob_section(pd.read_csv(folder / "knobs_cfl.csv"))
     lines += onset_section(materials_of_scenes())
+    lines += flume_section(pd.read_csv(folder / "flume_runs.csv"))
     return "\n".join(lines).rstrip() + "\n"

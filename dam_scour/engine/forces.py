@@ -159,10 +159,11 @@ def gather_fields(x, z, rho, press, mass, vx, vz, ghost_vx, ghost_vz, mu, tau_xx
 
 
 @njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid, prm,
-             drho, diffusion, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out,
+def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, rows, grid,
+             prm, drho, diffusion, ax, az, gxx, gxz, gzx, gzz, visc_signal, ghost_vx_out,
              ghost_vz_out, cv):
-    """One force evaluation over the neighbour list (table, count); writes drho/dt (and
+    """One force evaluation over the neighbour list (table, count) of the particles
+    `rows` (all of them, or those woken by a release: Simulation.wake); writes drho/dt (and
     its delta-SPH part alone, `diffusion`),
     acceleration, velocity gradient, max_b |h u_ab.r_ab/(r^2+eta^2)| (for the time step)
     of every particle, the no-slip ghost velocity of every boundary particle and the
@@ -170,7 +171,6 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid
     A neighbour's values come from its row of `shown` (gather_fields); so do a fluid
     particle's own, but for its viscosity mu[a] (its row shows -1 while it is held); a
     boundary particle's own velocity and density come from the arrays."""
-    n = x.shape[0]
     h = prm.h
     alpha = prm.alpha
     fac0 = -5.0 * alpha / (h * h)
@@ -180,7 +180,8 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, grid
     inv_period = grid.inv_period
     g_abs = abs(prm.gravity_z)
     hydrostatic = 1.0 if prm.hydrostatic_correction else 0.0
-    for a in prange(n):
+    for i in prange(rows.shape[0]):
+        a = rows[i]
         own = shown[a]
         # a's position, and below its density and pressure, as its neighbours see them
         # (rounded alike on both sides of a pair when the record is float32)

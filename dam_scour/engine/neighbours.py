@@ -17,6 +17,14 @@ rebuilt, the particles are reordered by cell and the kept list is searched again
 0 searches the cells every step. The pairs of a step do not depend on the skin; their order
 does (the particle order is that of the last rebuild), and with it the round-off.
 
+The active set (physics.active_set): a particle that does not move (a wall, a held
+sediment particle) and has no moving particle (water, released sediment) in its kept row
+when the list is built cannot meet one within the step's radius before the next build,
+so its step row is left empty: it skips the selection and the pair sums, and its
+continuity term, no-slip ghost velocity and velocity gradient, all zero among particles
+at rest, stay zero. Its neighbours still see it. When a held particle is released
+between builds it and its kept row are woken (`wake`); the kept rows stay complete.
+
 Boundary-boundary pairs do nothing in the force loop and are left out. Neighbours are
 stored in cell order (the particles are sorted by cell, so they lie close in memory), one
 row of an (n, width) int32 table per particle; the width grows when a particle has more.
@@ -70,16 +78,19 @@ def _fill(x, z, is_fluid, cell_start, grid, radius2, table, count):
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _select(x, z, period, inv_period, radius2, kept, kept_count, table, count):
-    """The members of each kept row closer than the radius into table (branch-free, as
-    _fill); returns max(count). The minimum image only where x is periodic: it is a
-    quarter of the cost."""
+def _select(x, z, period, inv_period, radius2, active, kept, kept_count, table, count):
+    """The members of each active particle's kept row closer than the radius into table
+    (branch-free, as _fill); an inactive particle's row is empty; returns max(count).
+    The minimum image only where x is periodic: it is a quarter of the cost."""
     n = x.shape[0]
     last = table.shape[1] - 1
     for a in prange(n):
         xa = x[a]
         za = z[a]
         k = 0
+        if not active[a]:
+            count[a] = 0
+            continue
         if period > 0.0:
             for j in range(kept_count[a]):
                 b = kept[a, j]
@@ -96,6 +107,26 @@ def _select(x, z, period, inv_period, radius2, kept, kept_count, table, count):
                 k += dx * dx + dz * dz < radius2
         count[a] = k
     return count.max() if n > 0 else 0
+
+
+@njit(parallel=True, cache=True)
+def _reached(moving, kept, kept_count, active):
+    """active[a]: a moves, or a moving particle is in its kept row."""
+    for a in prange(moving.shape[0]):
+        reached = moving[a]
+        for j in range(kept_count[a]):
+            reached |= moving[kept[a, j]]
+        active[a] = reached
+
+
+@njit(cache=True)
+def _wake(woken, kept, kept_count, active):
+    """Particles that started to move, and the members of their kept rows, become
+    active."""
+    for b in woken:
+        active[b] = True
+        for j in range(kept_count[b]):
+            active[kept[b, j]] = True
 
 
 @njit(parallel=True, cache=True)
@@ -129,10 +160,14 @@ class NeighbourList:
     """table[a, :count[a]]: the neighbours of particle a (indices in the current order)
     within the step's radius; kept (wider) list and the positions it was built at."""
 
-    def __init__(self, n, skin=0.0, width=32):
+    def __init__(self, n, skin=0.0, width=32, active_set=False):
         self.skin = skin  # kept radius - radius at the last build (a length)
         self._step = _Table(n, width)
         self._kept = _Table(n, width) if skin > 0.0 else self._step
+        # the active set needs the kept rows (to wake a row): only with a skin
+        self.uses_active_set = active_set and skin > 0.0
+        self.active = np.ones(n, np.bool_)  # rows selected (all without the active set)
+        self.radius = 0.0  # the step's radius of the last selection
         self.kept_radius = 0.0
         self.period = 0.0  # x-period and its inverse of the last search's grid (0: none)
         self.inv_period = 0.0
@@ -156,11 +191,17 @@ class NeighbourList:
                                   self.inv_period)
         return 2.0 * moved + radius <= self.kept_radius
 
-    def build(self, x, z, is_fluid, cell_start, grid, radius):
+    def build(self, x, z, is_fluid, cell_start, grid, radius, moving=None):
         """Search the cells (particles already sorted into `grid`, whose cells must span
-        radius + skin) for the kept list, and select the step's list from it."""
+        radius + skin) for the kept list, and select the step's list from it; with the
+        active set, only for the particles that move (`moving`) or have a moving particle
+        in their kept row."""
         self.kept_radius = radius + self.skin
         self._kept.fill(_fill, x, z, is_fluid, cell_start, grid, self.kept_radius ** 2)
+        if self.uses_active_set and moving is not None:
+            _reached(moving, self._kept.table, self._kept.count, self.active)
+        else:
+            self.active[:] = True
         self.period, self.inv_period = grid.period, grid.inv_period
         self.x_built[:] = x
         self.z_built[:] = z
@@ -170,5 +211,17 @@ class NeighbourList:
 
     def select(self, x, z, radius):
         """The step's list: the kept pairs closer than `radius` (after `holds`)."""
+        self.radius = radius
         self._step.fill(_select, x, z, self.period, self.inv_period, radius * radius,
-                        self._kept.table, self._kept.count)
+                        self.active, self._kept.table, self._kept.count)
+
+    def wake(self, x, z, woken):
+        """Particles (indices) that started to move since the last build: they and their
+        kept rows become active, and the step's list is selected again at the last
+        radius. Returns the indices whose rows were empty and now are not."""
+        asleep = ~self.active
+        _wake(woken, self._kept.table, self._kept.count, self.active)
+        newly = np.flatnonzero(asleep & self.active)
+        if newly.size:
+            self.select(x, z, self.radius)
+        return newly

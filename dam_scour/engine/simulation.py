@@ -67,7 +67,9 @@ class Simulation:
         self.criterion_counts = dict.fromkeys(CRITERIA, 0)
         self.max_mach = 0.0
         self.speed = 0.0  # max|u| at the end of the last step (sets the list's skin)
-        self.neighbours = NeighbourList(self.p.n, self.model.neighbour_skin)
+        self.neighbours = NeighbourList(self.p.n, self.model.neighbour_skin,
+                                        active_set=self.model.active_set)
+        self.all_rows = np.arange(self.p.n)  # the particles a force evaluation sums for
         self.mach_warned = False
         self.wall_time_s = 0.0
         # wall time spent in each part of a step (run.nc attributes time_<part>_s)
@@ -99,17 +101,16 @@ class Simulation:
         self.grid = make_grid(p.x, p.z, radius + nl.skin, self.periodic, 0.0, self.period)
         order, cell_start = counting_sort(p.x, p.z, self.grid)
         p.reorder(order)
-        nl.build(p.x, p.z, p.is_fluid, cell_start, self.grid, radius)
+        nl.build(p.x, p.z, p.is_fluid, cell_start, self.grid, radius,
+                 moving=p.is_fluid & ~p.frozen)
 
     def evaluate(self):
-        p, m, nl = self.p, self.model, self.neighbours
+        p, m = self.p, self.model
         t = wallclock.perf_counter()
         gather_fields(p.x, p.z, p.rho, p.press, p.mass, p.vx, p.vz, p.ghost_vx, p.ghost_vz,
                       p.mu, p.tau_xx, p.tau_xz, p.tau_zz, p.phase, p.is_fluid, p.frozen,
                       p.shown)
-        interact(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.mu, p.shown, m.rho0, nl.table,
-                 nl.count, self.grid, m.forces, p.drho, p.diffusion, p.ax, p.az, p.gxx,
-                 p.gxz, p.gzx, p.gzz, p.visc_signal, p.ghost_vx_out, p.ghost_vz_out, p.cv)
+        self._interact(self.all_rows)
         p.swap_ghost()
         t = self._lap("forces", t)
         if m.sps:
@@ -117,8 +118,29 @@ class Simulation:
                        m.sps_cs_delta2, m.sps_ci_delta2, p.tau_xx, p.tau_xz, p.tau_zz, p.nu_t)
             t = self._lap("sps", t)
         if self.sediment is not None:  # scenes without sediment evaluate no rheology
-            self.sediment.evaluate(p, self._lap)
+            self.sediment.evaluate(p, self._lap, self.wake)
         self.force_evaluations += 1
+
+    def _interact(self, rows):
+        p, m, nl = self.p, self.model, self.neighbours
+        interact(p.x, p.z, p.vx, p.vz, p.rho, p.press, p.mu, p.shown, m.rho0, nl.table,
+                 nl.count, rows, self.grid, m.forces, p.drho, p.diffusion, p.ax, p.az, p.gxx,
+                 p.gxz, p.gzx, p.gzz, p.visc_signal, p.ghost_vx_out, p.ghost_vz_out, p.cv)
+
+    def wake(self, released):
+        """Held particles (indices) released in this evaluation, after its pair sums: with
+        the active set, those whose rows were empty and their kept neighbours join the
+        step's list, and the released ones get their sums now, from the state the
+        evaluation saw (a release out of reach of the flow: a face failing inside)."""
+        nl = self.neighbours
+        if not nl.uses_active_set or released.size == 0:
+            return
+        t = wallclock.perf_counter()
+        asleep = released[~nl.active[released]]
+        nl.wake(self.p.x, self.p.z, released)  # a released particle may reach its kept row
+        if asleep.size:
+            self._interact(asleep)
+        self._lap("forces", t)
 
     def _cap_bedload(self):
         if self.sediment is not None:
@@ -130,9 +152,9 @@ class Simulation:
         leapfrog's first step starts from it)."""
         if self.primed:
             return
-        self.sort()
-        if self.sediment is not None:
+        if self.sediment is not None:  # before the search: a held bed starts inactive
             self.sediment.prime(self.p)
+        self.sort()
         self.evaluate()
         self.force_evaluations -= 1
         self.evaluated_state = True

@@ -46,6 +46,7 @@ class Model:
     min_dt_ratio: float
     mach_warning: float
     neighbour_skin: float  # kept neighbour list's extra radius (a length)
+    active_set: bool  # particles at rest out of reach skip the pair sums
     pair_fields: str  # dtype of the records the pair sums read (physics.pair_fields)
     reference_depth: float
 
@@ -223,5 +224,6 @@ def build_model(values) -> Model:
                  density_limits=(lo, hi), density_error_limit=ph["density_error_limit"],
                  min_dt_ratio=ph["min_dt_ratio"],
                  mach_warning=ph["mach_warning"], neighbour_skin=ph["neighbour_skin"] * h,
+                 active_set=ph["active_set"],
                  pair_fields=ph["pair_fields"],
                  reference_depth=depth)

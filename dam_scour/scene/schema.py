@@ -71,6 +71,9 @@ PHYSICS = {
     # extra radius of the kept neighbour list, in h: the cells are searched again only when
     # a particle has moved half of it (engine/neighbours.py); 0 searches them every step
     "neighbour_skin": _nonneg(0.3, hi=2.0),
+    # particles at rest that no moving particle can reach before the next cell search
+    # skip the pair sums (engine/neighbours.py); needs a skin
+    "active_set": Param("bool", True),
     # the precision of the fields a particle shows its neighbours in the pair sums
     # (engine/forces.py); the sums are computed and accumulated in float64 either way
     "pair_fields": Param("choice", "float64", choices=("float64", "float32")),

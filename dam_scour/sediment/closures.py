@@ -43,6 +43,7 @@ class SedimentClosures:
         self.smoothing_columns = max(1, int(round(rp.surface_smoothing / self.dp)))
         # hold/release events and the momentum and energy removed by holds (yielding.py)
         self.hold_tally = np.zeros(TALLY_SIZE)
+        self.held_before = np.zeros(p.n, np.bool_)  # p.frozen before a hold/release pass
         # suspended grains settle by exchange with the water below (settling.py)
         self.settling = (Settling(p.n, rp.settling_velocity, rp.grain_fraction,
                                   rp.hindered_exponent)
@@ -77,18 +78,25 @@ class SedimentClosures:
         if self.rheology.rigid_unyielded:
             p.frozen[:] = p.is_fluid & (p.phase == SEDIMENT)
 
-    def evaluate(self, p, lap):
+    def evaluate(self, p, lap, wake=None):
         """After the pair sums: the bed columns, then holds and releases, then the
-        viscosity of every sediment particle. lap(part, since) books the wall time."""
+        viscosity of every sediment particle. lap(part, since) books the wall time;
+        wake(indices), where given, is told the particles released (before the viscosity,
+        which reads their velocity gradient)."""
         rp, col = self.rheology, self.columns
         t = wallclock.perf_counter()
         self._skeleton(p)
         t = lap("skeleton", t)
         if rp.rigid_unyielded:
+            np.copyto(self.held_before, p.frozen)
             update_holds(p.x, p.z, p.vx, p.vz, p.ax, p.az, p.mass, p.phase, p.is_fluid,
                          p.cv, SEDIMENT, self.column_x0, self.dp, col["top"], col["surface"],
                          col["slope"], col["repose"], col["tau_b"], rp, p.frozen,
                          p.speed_cap, self.hold_tally)
+            if wake is not None:
+                t = lap("rheology", t)
+                wake(np.flatnonzero(self.held_before & ~p.frozen))
+                t = wallclock.perf_counter()
         sediment_viscosity(p.gxx, p.gxz, p.gzx, p.gzz, p.cv, p.p_eff, p.phase,
                            p.is_fluid, SEDIMENT, rp, p.mu, p.gamma_dot)
         lap("rheology", t)

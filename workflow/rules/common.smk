@@ -38,32 +38,35 @@ def check_times(cfg):
 check_times(config)
 
 
-def load_case_module():
-    """dam_scour/case.py, the one definition of a study case: from the workflow's own
-    source tree (also when the workflow is a module from elsewhere), else from the
-    installed package (a project folder holding a copy of the workflow only). It imports
-    only the standard library, so parsing needs no compiled solver."""
-    path = (Path(str(workflow.current_basedir)) / "../../dam_scour/case.py").resolve()
+def load_source_module(name):
+    """dam_scour/<name>.py (case.py, the one definition of a study case; cost.py, a run's
+    cost): from the workflow's own source tree (also when the workflow is a module from
+    elsewhere), else from the installed package (a project folder holding a copy of the
+    workflow only). They import only the standard library, so parsing needs no compiled
+    solver."""
+    relative = f"../../dam_scour/{name}.py"
+    path = (Path(str(workflow.current_basedir)) / relative).resolve()
     if not path.is_file():  # a remote workflow: the source cache fetches it
         try:
-            path = Path(workflow.source_path("../../dam_scour/case.py"))
+            path = Path(workflow.source_path(relative))
         except (OSError, WorkflowError):
             path = None
     if path is None or not path.is_file():
         try:
-            return importlib.import_module("dam_scour.case")
+            return importlib.import_module(f"dam_scour.{name}")
         except ImportError:
-            raise WorkflowError("dam_scour/case.py is neither beside the workflow nor "
+            raise WorkflowError(f"dam_scour/{name}.py is neither beside the workflow nor "
                                 "installed: run the workflow from its repository, or "
                                 "install dam-scour") from None
-    spec = importlib.util.spec_from_file_location("dam_scour_case", path)
-    case_module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = case_module  # dataclasses look their module up by name
-    spec.loader.exec_module(case_module)
-    return case_module
+    spec = importlib.util.spec_from_file_location(f"dam_scour_{name}", path)
+    loaded = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = loaded  # dataclasses look their module up by name
+    spec.loader.exec_module(loaded)
+    return loaded
 
 
-CASE = load_case_module()
+CASE = load_source_module("case")
+COST = load_source_module("cost")
 # the rules' conda environment installs the solver from the source tree case.py came
 # from (workflow/envs/sph.post-deploy.sh); the version is the fallback without one
 _SOURCE = Path(CASE.__file__).resolve().parent.parent
@@ -74,7 +77,7 @@ try:
 except importlib.metadata.PackageNotFoundError:
     pass
 # the validation records that docs/validation.md is rendered from (rule validation_page)
-VALIDATION_RECORDS = ["ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv"]
+VALIDATION_RECORDS = ["ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv", "flume_runs.csv"]
 case_name = CASE.case_name
 case_lengths_mm = CASE.case_lengths_mm
 
@@ -124,6 +127,12 @@ if len(RUNS) > config["max_runs"] and not config["allow_large"]:
     raise WorkflowError(f"realizations: {len(CASES)} cases x {len(REALIZATIONS)} "
                         f"realizations are {len(RUNS)} runs, more than max_runs = "
                         f"{config['max_runs']}: pass --config allow_large=True to run them")
+# the study's cost before it starts, on every invocation (a dry run included: the
+# workflow cannot tell one while it parses), dam_scour/cost.py. Printed, not logged:
+# Snakemake's logger, used while the workflow parses, would send its later error
+# messages to stdout. The local cores (workflow.cores raises where none are given)
+print(COST.study_cost_text(len(RUNS), config["dp"], config["t_end"], workflow._cores),
+      file=sys.stderr)
 
 
 def check_shell_safe(settings):

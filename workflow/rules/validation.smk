@@ -1,10 +1,11 @@
 rule validation_page:
     """docs/validation.md from the committed validation records (docs/validation/*.csv):
-    the ladder, the paper resolution and the time-step knob, with their verdicts; the
-    onset of motion against the packaged incipient-motion observations."""
+    the ladder, the paper resolution, the time-step knob and the flume runs, with their
+    verdicts; the onset of motion against the packaged incipient-motion observations."""
     input:
         expand("docs/validation/{record}", record=VALIDATION_RECORDS),
         "dam_scour/data/incipient_motion_flume_compilation.csv",
+        "dam_scour/data/meyer_peter_muller_1948_flume_runs.csv",
     output:
         "docs/validation.md",
     conda:
@@ -52,3 +53,43 @@ rule closures_page:
         "results/benchmarks/closures_page.tsv"
     script:
         "../scripts/closures_page.py"
+
+
+rule flume_run:
+    """One measured flume run of Meyer-Peter & Mueller (1948) as the uniform_flume scene,
+    run to steady flow (dam_scour/analysis/flume.py): its scores over the steady window
+    and its series."""
+    output:
+        score="results/validation/flume/{run}.json",
+        series="results/validation/flume/{run}_series.csv",
+    wildcard_constraints:
+        run=r"\d+",
+    params:
+        dp=config["flume"]["dp"],
+        numba_cache=config["numba_cache_dir"],
+    threads: 1
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/flume/{run}.log",
+    benchmark:
+        "results/benchmarks/flume/{run}.tsv"
+    script:
+        "../scripts/flume_run.py"
+
+
+rule flume_check:
+    """The flume check's table, one row a run (copy it to docs/validation/flume_runs.csv
+    to render it into docs/validation.md)."""
+    input:
+        expand("results/validation/flume/{run}.json", run=config["flume"]["runs"]),
+    output:
+        "results/validation/flume.csv",
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/flume_check.log",
+    benchmark:
+        "results/benchmarks/flume_check.tsv"
+    script:
+        "../scripts/flume_table.py"

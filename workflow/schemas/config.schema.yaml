@@ -264,6 +264,20 @@ properties:
         description: "name: the --set list of one constant moved alone (closure_effects only; not a closure of the study)"
     required: [dp, variants]
     additionalProperties: false
+  flume:
+    type: object
+    description: "snakemake flume_check: measured flume runs as the uniform_flume scene"
+    properties:
+      runs:
+        type: array
+        items: {type: integer}
+        minItems: 1
+        description: run IDs of the packaged Meyer-Peter & Mueller (1948) flume runs
+      dp:
+        type: number
+        exclusiveMinimum: 0
+        description: particle spacing of the flume runs (m)
+    additionalProperties: false
   convergence:
     type: object
     description: "snakemake convergence: the resolution ladder and the time-step and sound-speed knobs"

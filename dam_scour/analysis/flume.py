@@ -1,0 +1,301 @@
+"""The flume check: the model's uniform open-channel flow over a bed of the flume's grain
+against the measured runs of Meyer-Peter & Mueller (1948), as recompiled by Recking
+(2010) (dam_scour/data/meyer_peter_muller_1948_flume_runs.csv).
+
+Each run is the `uniform_flume` scene at the run's depth, slope and grain, started at
+rest and run until the flow is steady. Three things are compared over its steady window:
+
+- the flow's resistance: the depth-mean velocity U against the velocity the flume's bed
+  friction gives a flow with no side walls, U_ref = U_meas sqrt(rho g h S / tau_bed).
+  The compiled Shields stress is the bed's share, tau_bed = theta (rho_s - rho) g d, of
+  the flume's rho g h S, the side walls carrying the rest; a 2-D flow has no walls;
+- the bed shear stress each `sediment.bed_shear` estimator reads from the same flow
+  against the momentum balance of the steady uniform flow, rho g h S with the model's
+  own depth h (the water's volume over the channel's length): what the water loses to
+  the bed;
+- the sediment flux through the particles (the grains' volume flux, (1 - n) times the
+  bulk flux of the sediment particles) as q* = q_s / sqrt((s - 1) g d^3) against the
+  measured q*.
+A run that does not level off within its time says so (`steady`, `why`).
+"""
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from dam_scour import reference_data
+from dam_scour.phases import SEDIMENT, WATER
+from dam_scour.sediment.skeleton import bed_shear_stress, log_law_drag_coefficient
+
+MM = 1000.0
+
+DATA = "meyer_peter_muller_1948_flume_runs.csv"
+SCENE = "uniform_flume"
+# the light-material runs, and the sand runs of the same grain size (5.2 mm) that span
+# the light runs' Shields stresses from 0.07 up (the sand's highest is 0.166)
+LIGHT_RUNS = tuple(range(1076, 1085))
+SAND_RUNS = (1059, 1060, 1074, 1061, 1071, 1063, 1073)
+# the steady window: the last third of the run; steady where the depth-mean velocity
+# changes by less than STEADY_CHANGE of itself over it (a linear fit's rise). A steady
+# model flow still swings by +-5-10 % over several seconds (run 1083 levels off at 8 s
+# and then moves between 0.30 and 0.38 m/s to 29 s), so a smaller trend cannot be told
+# from those swings; a flow still accelerating rises by 20 % and more
+STEADY_SHARE = 1.0 / 3.0
+STEADY_CHANGE = 0.10
+
+
+def flume_runs() -> pd.DataFrame:
+    """The compiled runs with short column names, indexed by run ID."""
+    raw = pd.read_csv(reference_data(DATA), comment="#", skipinitialspace=True)
+    raw.columns = [c.strip() for c in raw.columns]
+    data = raw.rename(columns={
+        "ID": "run", "grain size (mm)": "d_mm", "rho_s (kg/m3)": "rho_s",
+        "rho (kg/m3)": "rho", "slope": "slope", "flow velocity (m/s)": "velocity",
+        "flow depth (m)": "depth", "Shields stress": "shields",
+        "dimensionless bedload flux per unit width": "q_star"})
+    data["d"] = data.d_mm / 1000.0
+    return data.set_index("run")
+
+
+def reference_velocity(row, depth=None, g=9.81) -> float:
+    """The depth-mean velocity of a flow with the flume's bed friction and no side
+    walls, at the flume's slope: U sqrt(rho g h S / tau_bed) at the flume's depth h; at
+    another depth (the model's, rounded to its lattice) scaled by the resistance law the
+    runs follow, U ~ (h S)^(1/2) (h / d)^b (`depth_exponent`)."""
+    tau_bed = row.shields * (row.rho_s - row.rho) * g * row.d
+    u = row.velocity * math.sqrt(row.rho * g * row.depth * row.slope / tau_bed)
+    if depth is None:
+        return u
+    return u * (depth / row.depth) ** (0.5 + depth_exponent())
+
+
+def depth_exponent(data=None) -> float:
+    """b of the runs' resistance law U / u* = a (h / d)^b, u* the bed's friction velocity
+    sqrt(tau_bed / rho), fitted in log10 over all runs (0.128; the runs scatter about
+    it by 0.024 in log10 U)."""
+    d = flume_runs() if data is None else data
+    u_star = np.sqrt(d.shields * (d.rho_s - d.rho) * 9.81 * d.d / d.rho)
+    return float(np.polyfit(np.log10(d.depth / d.d), np.log10(d.velocity / u_star), 1)[0])
+
+
+def settle_time(row, g=9.81, shortest=16.0, longest=90.0) -> float:
+    """The run's length: three times U_ref / (g S), the time the drive alone takes to
+    bring the water to U_ref. A flow that approaches its terminal speed under a
+    quadratic friction (U = U_inf tanh(g S t / U_inf)) is within 4 % of it after twice
+    that, so the last third of the run is its steady window; 16 s at least, 90 s at
+    most (the slowest light run, 1082, needs 86 s)."""
+    t = 3.0 * reference_velocity(row, g=g) / (g * row.slope)
+    return float(min(max(math.ceil(t), shortest), longest))
+
+
+def run_settings(row, t_end=None) -> list:
+    """The scene's --set list for one flume run; t_end: the settle time unless given."""
+    t_end = settle_time(row) if t_end is None else t_end
+    return [f"flow.depth={row.depth}", f"flow.slope={row.slope}",
+            f"sediment.density={row.rho_s}", f"sediment.grain_diameter={row.d}",
+            f"time.t_end={t_end}"]
+
+
+class FlumeProbe:
+    """The Simulation output hook of a flume run: at each output, the water's depth-mean
+    velocity and depth, the bed stress each estimator reads and the sediment flux."""
+
+    ESTIMATORS = ("log_law", "quadratic_drag")
+
+    def __init__(self, sim):
+        self.sim = sim
+        self.length = sim.values["tank"]["length"]
+        self.rows = []
+        rp = sim.model.rheology
+        c_d = log_law_drag_coefficient(rp.shear_height, rp.roughness, rp.von_karman)
+        self.drag_roots = {"log_law": 0.0, "quadratic_drag": math.sqrt(
+            rp.drag_root ** 2 if rp.drag_root > 0.0 else c_d)}
+        n = sim.sediment.n_columns
+        self.scratch = [np.zeros(n) for _ in range(4)]
+
+    def _stress(self, drag_root):
+        """The columns' mean bed shear stress by one estimator, on the present flow."""
+        s, p = self.sim, self.sim.p
+        sed, rp, col = s.sediment, s.model.rheology, s.sediment.columns
+        u_sum, u_weight, u_volume, tau = self.scratch
+        bed_shear_stress(p.x, p.z, p.vx, p.vz, p.mass, p.rho, p.phase, p.is_fluid, WATER,
+                         sed.column_x0, sed.dp, col["surface"], col["slope"],
+                         sed.smoothing_columns, rp.shear_height, rp.roughness,
+                         rp.von_karman, rp.rho_water, rp.shear_cover_start,
+                         rp.shear_cover_full, drag_root, u_sum, u_weight, u_volume, tau)
+        bed = np.isfinite(col["surface"])
+        return float(tau[bed].mean())
+
+    def sample(self, sim):
+        p = sim.p
+        volume = p.mass / p.rho
+        water = p.is_fluid & (p.phase == WATER)
+        sediment = p.is_fluid & (p.phase == SEDIMENT)
+        row = {"time": sim.t,
+               "velocity": float(np.sum(volume[water] * p.vx[water]) / volume[water].sum()),
+               "depth": float(volume[water].sum() / self.length),
+               "bulk_flux": float(np.sum(volume[sediment] * p.vx[sediment]) / self.length)}
+        for name in self.ESTIMATORS:
+            row[f"tau_{name}"] = self._stress(self.drag_roots[name])
+        self.rows.append(row)
+
+    def series(self) -> pd.DataFrame:
+        return pd.DataFrame(self.rows)
+
+
+def steady_window(series, share=STEADY_SHARE, change=STEADY_CHANGE):
+    """(the samples of the steady window, steady, why): the last `share` of the run;
+    steady where a linear fit of the depth-mean velocity rises or falls by less than
+    `change` of its mean over the window."""
+    t_end = series.time.iloc[-1]
+    window = series[series.time >= t_end * (1.0 - share) - 1e-9]
+    slope = np.polyfit(window.time, window.velocity, 1)[0]
+    span = window.time.iloc[-1] - window.time.iloc[0]
+    rise = slope * span / window.velocity.mean()
+    if abs(rise) < change:
+        return window, True, ""
+    return window, False, (f"U still {'rising' if rise > 0 else 'falling'} by "
+                           f"{100 * abs(rise):.0f} % over the last {span:g} s")
+
+
+def score(row, series, rho_w, porosity, g=9.81) -> dict:
+    """One run's figures over its steady window against the measured run (rho_w and
+    porosity: the model's water density and bed porosity)."""
+    window, steady, why = steady_window(series)
+    h = window.depth.mean()
+    balance = rho_w * g * h * row.slope
+    s = row.rho_s / row.rho
+    grains = (1.0 - porosity) * window.bulk_flux.mean()
+    q_star = grains / math.sqrt((s - 1.0) * g * row.d ** 3)
+    u_ref = reference_velocity(row, h, g)
+    out = {"run": int(row.name), "rho_s": row.rho_s, "d": row.d, "depth": row.depth,
+           "slope": row.slope, "shields": row.shields, "model_depth": h,
+           "velocity": window.velocity.mean(), "reference_velocity": u_ref,
+           "velocity_ratio": window.velocity.mean() / u_ref,
+           "momentum_balance": balance}
+    for name in FlumeProbe.ESTIMATORS:
+        tau = window[f"tau_{name}"].mean()
+        out[f"tau_{name}"] = tau
+        out[f"tau_{name}_ratio"] = tau / balance
+    out.update({"q_star": q_star, "measured_q_star": row.q_star,
+                "q_star_ratio": q_star / row.q_star, "steady": bool(steady), "why": why,
+                "window_start": window.time.iloc[0], "t_end": series.time.iloc[-1]})
+    return {k: (v if isinstance(v, (bool, int, str)) else float(v)) for k, v in out.items()}
+
+
+def run_flume(run_id, dp=None, t_end=None, overrides=(), progress=False):
+    """Run one flume run of the compilation; returns (its score, its series)."""
+    from dam_scour.run import start
+
+    row = flume_runs().loc[run_id]
+    run = start(SCENE, run_settings(row, t_end) + list(overrides), dp=dp)
+    probe = FlumeProbe(run.sim)
+    values = run.sim.values
+    run.sim.run(values["time"]["t_end"], values["time"]["output_interval"],
+                on_output=probe.sample, progress=progress)
+    series = probe.series()
+    sim = run.sim
+    out = score(row, series, sim.model.rheology.rho_water,
+                sim.values["sediment"]["porosity"])
+    return {"dp": float(sim.model.dp), **out}, series
+
+
+def geometric_summary(ratios) -> dict:
+    """The geometric mean of ratios and their scatter (the standard deviation of their
+    log10), over the runs that have one."""
+    logs = np.log10(np.asarray([r for r in ratios if r > 0 and math.isfinite(r)]))
+    if logs.size == 0:
+        return {"n": 0, "geometric_mean": math.nan, "log10_sd": math.nan}
+    return {"n": int(logs.size), "geometric_mean": float(10 ** logs.mean()),
+            "log10_sd": float(logs.std(ddof=1)) if logs.size > 1 else math.nan}
+
+
+def resistance_scatter(data=None) -> float:
+    """The standard deviation of log10 U of the runs about their resistance law
+    (`depth_exponent`): 0.024, the runs' own scatter in velocity."""
+    d = flume_runs() if data is None else data
+    u_star = np.sqrt(d.shields * (d.rho_s - d.rho) * 9.81 * d.d / d.rho)
+    x, y = np.log10(d.depth / d.d), np.log10(d.velocity / u_star)
+    b, a = np.polyfit(x, y, 1)
+    return float(np.std(y - (a + b * x), ddof=2))
+
+
+def bands() -> dict:
+    """The band of each score's ratio, each from the data or from a stated physical
+    bound, never from the model's result:
+    - velocity: two standard deviations of the runs' own scatter about their
+      resistance law (a factor 1.12 either way);
+    - bed stress: the log law's own uncertainty from the roughness it assumes: k_s
+      between 2 and 3.5 d (van Rijn 1984 and Kamphuis 1974 give 2-3 d for a flat grain
+      bed; the model takes 2.5 d), read at the estimator's 2 cm above a bed of the
+      5.2 mm grain, tau (2 d) / tau (2.5 d) to tau (3.5 d) / tau (2.5 d) for one
+      velocity (0.89-1.20);
+    - flux: a factor 2 either way, the runs' scatter about the published fits (a log10
+      standard deviation of 0.2-0.35)."""
+    f = 10 ** (2.0 * resistance_scatter())
+    z_ref, d = 0.02, 0.0052
+
+    def tau(k_s):  # rho u*^2 of a fixed velocity at z_ref, relative
+        return (1.0 / math.log(30.0 * z_ref / k_s)) ** 2
+    lo = tau(2.0 * d) / tau(2.5 * d)
+    hi = tau(3.5 * d) / tau(2.5 * d)
+    return {"velocity": (1.0 / f, f), "stress": (lo, hi), "flux": (0.5, 2.0)}
+
+
+def _inside(value, band):
+    return band[0] <= value <= band[1]
+
+
+def flume_section(table) -> list:
+    """docs/validation.md's section: the per-run table and, per material, the geometric
+    mean of each ratio with its scatter against its band."""
+    b = bands()
+    steady = table[table.steady.astype(bool)]
+    code = ", ".join(sorted(set(table.code))) if "code" in table else "?"
+    lines = [
+        "## The flume", "",
+        "Measured bed-load runs of Meyer-Peter & Mueller (1948; Recking 2010's "
+        "compilation, packaged) as the `uniform_flume` scene: a periodic channel at the "
+        "run's depth and slope over a bed of its grain, started at rest, the default "
+        f"closures, dp = {table.dp.iloc[0] * MM:g} mm, code {code} "
+        "(`snakemake --cores 2 flume_check`, dam_scour/analysis/flume.py). Over the last "
+        "third of each run: the depth-mean velocity U against U_ref, the velocity the "
+        "flume's bed friction gives a flow without side walls; each bed-stress "
+        "estimator's reading on that flow against the steady flow's momentum balance "
+        "rho g h S; the grains' flux through the particles as q* against the measured "
+        "q*. Bands: velocity "
+        f"{b['velocity'][0]:.2f}-{b['velocity'][1]:.2f} (the runs' own scatter about "
+        f"their resistance law), stress {b['stress'][0]:.2f}-{b['stress'][1]:.2f} (the "
+        f"log law's roughness), flux {b['flux'][0]:g}-{b['flux'][1]:g} (the runs' scatter "
+        "about the published fits).", "",
+        "| run | grain | h (m) | S | theta | U / U_ref | log law / rho g h S "
+        "| quadratic drag / rho g h S | q* (measured) | q* ratio | steady |",
+        "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in table.itertuples():
+        grain = "light" if r.rho_s < 2000 else "sand"
+        lines.append(
+            f"| {r.run} | {grain} | {r.depth:.3f} | {r.slope:.5f} | {r.shields:.3f} "
+            f"| {r.velocity:.2f} / {r.reference_velocity:.2f} = {r.velocity_ratio:.2f} "
+            f"| {r.tau_log_law:.2f} / {r.momentum_balance:.2f} = {r.tau_log_law_ratio:.2f} "
+            f"| {r.tau_quadratic_drag_ratio:.2f} "
+            f"| {r.q_star:.3g} ({r.measured_q_star:.3g}) | {r.q_star_ratio:.2f} "
+            f"| {'yes' if r.steady else 'no: ' + r.why} |")
+    lines += ["", "Over the steady runs, geometric mean of the ratio (log10 standard "
+              "deviation) against its band:", "",
+              "| grain | runs | U / U_ref | log law stress | quadratic drag stress "
+              "| q* |", "|---|---|---|---|---|---|"]
+    for grain, part in (("light", steady[steady.rho_s < 2000]),
+                        ("sand", steady[steady.rho_s >= 2000]), ("all", steady)):
+        if part.empty:
+            continue
+        cells = []
+        for column, band in (("velocity_ratio", b["velocity"]),
+                             ("tau_log_law_ratio", b["stress"]),
+                             ("tau_quadratic_drag_ratio", b["stress"]),
+                             ("q_star_ratio", b["flux"])):
+            s = geometric_summary(part[column])
+            verdict = "inside" if _inside(s["geometric_mean"], band) else "outside"
+            cells.append(f"{s['geometric_mean']:.2f} ({s['log10_sd']:.2f}), {verdict}")
+        lines.append(f"| {grain} | {len(part)} | " + " | ".join(cells) + " |")
+    return lines + [""]

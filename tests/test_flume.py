@@ -1,0 +1,119 @@
+"""The flume check (dam_scour/analysis/flume.py): the model's steady uniform flow over a
+bed of the flume's grain against the measured runs of Meyer-Peter & Mueller (1948).
+
+The bands are the data's own scatter or a stated physical bound (analysis.flume.bands),
+never the result. Today the default closures fall outside all three (docs/validation.md,
+"The flume": the particle bed resists the flow about twice as much as the flume's bed,
+the wall law reads half of the stress the water loses, and the flux is a tenth of the
+measured). Those three checks are strict expected failures until the closures are fixed:
+they fail the suite the moment the model enters a band, so that the marker is removed
+and the band, never widened, becomes an assertion.
+"""
+
+import numpy as np
+import pytest
+import yaml
+from conftest import ROOT
+
+from dam_scour.analysis.flume import (
+    bands,
+    flume_runs,
+    geometric_summary,
+    reference_velocity,
+    run_flume,
+    steady_window,
+)
+
+KNOWN_GAP = pytest.mark.xfail(strict=True, reason=(
+    "the default closures fail the flume check (issue 49 item 2: one rough-wall "
+    "function for the water's friction and the bed's stress)"))
+
+
+def test_the_packaged_runs_are_the_compilation():
+    """The copy holds the compiled rows (105, of which 104 lie above theta = 0.047), nine
+    of them light (rho_s = 1250 kg/m3, d = 5.2 mm), and reproduces the compilation's own
+    summary: the measured q* is on average 0.31 of 8 (theta - 0.047)^1.5 over the runs
+    above that threshold and 0.36 over the light ones (geometric means, as stated with
+    the data, to the two digits given there)."""
+    data = flume_runs()
+    assert len(data) == 105 and data.index.is_unique
+    light = data[data.rho_s == 1250.0]
+    assert list(light.index) == list(range(1076, 1085))
+    assert set(light.d_mm) == {5.2}
+    moving = data[data.shields > 0.047]
+    mpm = 8.0 * (moving.shields - 0.047) ** 1.5
+    ratio = geometric_summary(moving.q_star / mpm)["geometric_mean"]
+    assert abs(ratio - 0.31) < 0.015
+    light = moving[moving.rho_s == 1250.0]
+    ratio = geometric_summary(light.q_star / (8.0 * (light.shields - 0.047) ** 1.5))
+    assert abs(ratio["geometric_mean"] - 0.36) < 0.015
+
+
+def test_the_reference_velocity_removes_the_side_walls_share():
+    """U_ref = U sqrt(rho g h S / tau_bed): the compiled bed stress is 0.70-0.99 of the
+    depth-slope product (the side walls carry the rest), so a flow without walls and the
+    same bed friction is 1.00-1.20 times as fast as the flume's."""
+    data = flume_runs()
+    ratio = np.array([reference_velocity(r) / r.velocity for _, r in data.iterrows()])
+    assert np.all((ratio >= 1.0) & (ratio <= 1.2)), ratio
+
+
+def test_steady_window_tells_a_rising_flow_from_a_level_one():
+    """The steady test on synthetic series: U = tanh(t / 5) over 30 s is level in its last
+    third (a rise of 1 %), over 10 s it is not (a rise of 28 %), and says so."""
+    import pandas as pd
+    t = np.arange(0.0, 30.01, 0.5)
+    _, steady, why = steady_window(pd.DataFrame({"time": t, "velocity": np.tanh(t / 5)}))
+    assert steady and why == ""
+    t = t[t <= 10.0]
+    _, steady, why = steady_window(pd.DataFrame({"time": t, "velocity": np.tanh(t / 5)}))
+    assert not steady and "rising" in why
+
+
+@pytest.fixture(scope="module")
+def light_run():
+    """Run 1083 (light grain, h = 0.051 m, S = 0.00638, theta = 0.228), the default
+    closures at dp 5 mm, to its settle time (29 s): level from about 8 s in the model."""
+    return run_flume(1083, dp=0.005)
+
+
+def test_the_light_run_reaches_steady_uniform_flow(light_run):
+    score, series = light_run
+    assert score["steady"], score["why"]
+    # the water neither leaks nor piles up: its depth is the depth it started at
+    assert np.ptp(series.depth) < 1e-3 * series.depth.iloc[0]
+
+
+@KNOWN_GAP
+def test_the_light_run_has_the_flume_s_resistance(light_run):
+    lo, hi = bands()["velocity"]
+    assert lo <= light_run[0]["velocity_ratio"] <= hi
+
+
+@KNOWN_GAP
+def test_the_light_run_s_wall_law_reads_the_momentum_balance(light_run):
+    lo, hi = bands()["stress"]
+    assert lo <= light_run[0]["tau_log_law_ratio"] <= hi
+
+
+@KNOWN_GAP
+def test_the_light_run_carries_the_measured_flux(light_run):
+    lo, hi = bands()["flux"]
+    assert lo <= light_run[0]["q_star_ratio"] <= hi
+
+
+@pytest.mark.slow
+@KNOWN_GAP
+def test_every_flume_run_of_the_study_config_is_inside_its_bands():
+    """The full set of params/study.yaml's flume.runs (snakemake --cores 2 flume_check
+    makes the same runs for docs/validation.md): every run steady, and the geometric
+    mean of each ratio inside its band."""
+    config = yaml.safe_load((ROOT / "params" / "study.yaml").read_text())["flume"]
+    scores = [run_flume(r, dp=config["dp"])[0] for r in config["runs"]]
+    assert all(s["steady"] for s in scores), [s["why"] for s in scores]
+    b = bands()
+    for column, band in (("velocity_ratio", b["velocity"]),
+                         ("tau_log_law_ratio", b["stress"]),
+                         ("q_star_ratio", b["flux"])):
+        mean = geometric_summary([s[column] for s in scores])["geometric_mean"]
+        assert band[0] <= mean <= band[1], (column, mean)
