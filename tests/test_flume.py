@@ -60,21 +60,35 @@ def test_the_reference_velocity_removes_the_side_walls_share():
 
 def test_steady_window_tells_a_rising_flow_from_a_level_one():
     """The steady test on synthetic series: U = tanh(t / 5) over 30 s is level in its last
-    third (a rise of 1 %), over 10 s it is not (a rise of 28 %), and says so."""
+    third (a rise of 1 %, 2 % above the third before), over 10 s it is not (24 % above
+    the third before), and says so; U = 1 - exp(-t / 9) over 30 s rises by only 8 % within its last
+    third but is 17 % above the third before: still creeping to its level."""
     import pandas as pd
     t = np.arange(0.0, 30.01, 0.5)
     _, steady, why = steady_window(pd.DataFrame({"time": t, "velocity": np.tanh(t / 5)}))
     assert steady and why == ""
+    creeping = pd.DataFrame({"time": t, "velocity": 1.0 - np.exp(-t / 9)})
+    _, steady, why = steady_window(creeping)
+    assert not steady and "above" in why
     t = t[t <= 10.0]
     _, steady, why = steady_window(pd.DataFrame({"time": t, "velocity": np.tanh(t / 5)}))
-    assert not steady and "rising" in why
+    assert not steady and "24 % above" in why
 
 
 @pytest.fixture(scope="module")
 def light_run():
     """Run 1083 (light grain, h = 0.051 m, S = 0.00638, theta = 0.228), the default
-    closures at dp 5 mm, to its settle time (29 s): level from about 8 s in the model."""
-    return run_flume(1083, dp=0.005)
+    closures at dp 5 mm, to its settle time (29 s): level from about 8 s in the model.
+    One thread, as the workflow's flume runs: the same realization as the record (the
+    model's U swings by +-5-10 % about its level, so another realization may end a
+    swing in the window)."""
+    import numba
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        return run_flume(1083, dp=0.005)
+    finally:
+        numba.set_num_threads(threads)
 
 
 def test_the_light_run_reaches_steady_uniform_flow(light_run):

@@ -833,17 +833,31 @@ def test_closure_effects_measure_each_variant_against_the_reference(finished):
     assert (effects.ci_low <= effects.effect).all() and (effects.effect <= effects.ci_high).all()
 
 
-def test_resolve_adds_realizations_only_where_the_standing_is_open(finished):
-    """snakemake resolve on the test profile, with a design margin of a nanometre so that
-    the tiny study's equivalent cases are open: round 0 is the study's own runs (none is
-    computed again), each later round grows only the cases the round before left not
+# the tiny study run to 0.5 s instead of 0.3: by 0.3 s only one case of the 2 x 2 grid
+# scours and the others read exactly zero in both realizations, which leaves nothing open
+# for resolve to settle; by 0.5 s three cases scour and two realizations of one differ
+# by tens of millimetres
+RESOLVE_OVERLAY = "t_end: 0.5\nanalysis_window: [0.0, 0.5]\ndesign_margin: 1.0e-9\n"
+RESOLVE_CONFIG = ("--configfiles", "params/study.yaml", ".test/config/config.yaml",
+                  ".test/config/resolve.yaml")
+
+
+def test_resolve_adds_realizations_only_where_the_standing_is_open(tmp_path):
+    """snakemake resolve on the test profile (runs to 0.5 s), with a design margin of a
+    nanometre so that no two cases are equivalent: round 0 is the study's own runs (none
+    is computed again), each later round grows only the cases the round before left not
     resolved (and the least), no round plans past the budget, and every case ends
     different, equivalent or stopped by the cap or the budget."""
-    results = finished / "results"
+    project = project_copy(tmp_path)
+    (project / ".test" / "config" / "resolve.yaml").write_text(RESOLVE_OVERLAY)
+    r = snakemake(project, "--workflow-profile", "workflow/profiles/test",
+                  "results/study.nc", *RESOLVE_CONFIG)
+    assert r.returncode == 0, r.stderr[-3000:]
+    results = project / "results"
     study_runs = sorted(results.glob("runs/*/r[01]/run.nc"))
     stamps = [p.stat().st_mtime_ns for p in study_runs]
-    r = snakemake(finished, "--workflow-profile", "workflow/profiles/test", "resolve",
-                  "--config", "design_margin=1e-9")
+    r = snakemake(project, "--workflow-profile", "workflow/profiles/test", "resolve",
+                  *RESOLVE_CONFIG)
     assert r.returncode == 0, r.stderr[-3000:]
     assert [p.stat().st_mtime_ns for p in study_runs] == stamps
     rounds = [json.loads(p.read_text()) for p in

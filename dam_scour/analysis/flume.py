@@ -37,10 +37,10 @@ SCENE = "uniform_flume"
 LIGHT_RUNS = tuple(range(1076, 1085))
 SAND_RUNS = (1059, 1060, 1074, 1061, 1071, 1063, 1073)
 # the steady window: the last third of the run; steady where the depth-mean velocity
-# changes by less than STEADY_CHANGE of itself over it (a linear fit's rise). A steady
-# model flow still swings by +-5-10 % over several seconds (run 1083 levels off at 8 s
-# and then moves between 0.30 and 0.38 m/s to 29 s), so a smaller trend cannot be told
-# from those swings; a flow still accelerating rises by 20 % and more
+# changes by less than STEADY_CHANGE of itself within it (a linear fit's rise) and from
+# the middle third (the means' change). A steady model flow still swings by +-5-10 %
+# over several seconds (run 1083 levels off at 8 s and then moves between 0.30 and 0.38
+# m/s to 29 s), so a smaller change cannot be told from those swings
 STEADY_SHARE = 1.0 / 3.0
 STEADY_CHANGE = 0.10
 
@@ -147,16 +147,25 @@ class FlumeProbe:
 def steady_window(series, share=STEADY_SHARE, change=STEADY_CHANGE):
     """(the samples of the steady window, steady, why): the last `share` of the run;
     steady where a linear fit of the depth-mean velocity rises or falls by less than
-    `change` of its mean over the window."""
+    `change` of its mean over the window, and that mean differs by less than `change`
+    from the mean over the `share` before it (a flow still creeping to its level passes
+    the first test over a short window, not the second)."""
     t_end = series.time.iloc[-1]
     window = series[series.time >= t_end * (1.0 - share) - 1e-9]
+    before = series[(series.time >= t_end * (1.0 - 2.0 * share) - 1e-9)
+                    & (series.time < window.time.iloc[0])]
     slope = np.polyfit(window.time, window.velocity, 1)[0]
     span = window.time.iloc[-1] - window.time.iloc[0]
-    rise = slope * span / window.velocity.mean()
-    if abs(rise) < change:
-        return window, True, ""
-    return window, False, (f"U still {'rising' if rise > 0 else 'falling'} by "
-                           f"{100 * abs(rise):.0f} % over the last {span:g} s")
+    level = window.velocity.mean()
+    rise = slope * span / level
+    shift = level / before.velocity.mean() - 1.0 if len(before) else 0.0
+    if abs(rise) >= change:
+        return window, False, (f"U still {'rising' if rise > 0 else 'falling'} by "
+                               f"{100 * abs(rise):.0f} % over the last {span:g} s")
+    if abs(shift) >= change:
+        return window, False, (f"U over the last {span:g} s is {100 * abs(shift):.0f} % "
+                               f"{'above' if shift > 0 else 'below'} the {span:g} s before")
+    return window, True, ""
 
 
 def score(row, series, rho_w, porosity, g=9.81) -> dict:
@@ -195,10 +204,30 @@ def run_flume(run_id, dp=None, t_end=None, overrides=(), progress=False):
     run.sim.run(values["time"]["t_end"], values["time"]["output_interval"],
                 on_output=probe.sample, progress=progress)
     series = probe.series()
-    sim = run.sim
-    out = score(row, series, sim.model.rheology.rho_water,
-                sim.values["sediment"]["porosity"])
-    return {"dp": float(sim.model.dp), **out}, series
+    return scored(row, series, run.scene), series
+
+
+def scored(row, series, scene) -> dict:
+    """A run's score with the water density, porosity and dp of its resolved scene."""
+    values = scene.values
+    return {"dp": float(values["resolution"]["dp"]),
+            **score(row, series, values["water"]["density"],
+                    values["sediment"]["porosity"])}
+
+
+def table_of_runs(runs, dp) -> pd.DataFrame:
+    """The flume check's table from each run's ID and series, scored here (with the
+    constants of the run's scene at dp), so that a change of the analysis (the steady
+    window, the scores) needs no new runs."""
+    from dam_scour.scene import load_scene
+
+    data = flume_runs()
+    rows = []
+    for run_id, series in runs:
+        row = data.loc[int(run_id)]
+        scene = load_scene(SCENE, run_settings(row), dp=dp)
+        rows.append(scored(row, series, scene))
+    return pd.DataFrame(rows)
 
 
 def geometric_summary(ratios) -> dict:
@@ -279,14 +308,18 @@ def flume_section(table) -> list:
             f"| {r.velocity:.2f} / {r.reference_velocity:.2f} = {r.velocity_ratio:.2f} "
             f"| {r.tau_log_law:.2f} / {r.momentum_balance:.2f} = {r.tau_log_law_ratio:.2f} "
             f"| {r.tau_quadratic_drag_ratio:.2f} "
-            f"| {r.q_star:.3g} ({r.measured_q_star:.3g}) | {r.q_star_ratio:.2f} "
+            f"| {r.q_star:.3g} ({r.measured_q_star:.3g}) | {r.q_star_ratio:.2g} "
             f"| {'yes' if r.steady else 'no: ' + r.why} |")
-    lines += ["", "Over the steady runs, geometric mean of the ratio (log10 standard "
-              "deviation) against its band:", "",
-              "| grain | runs | U / U_ref | log law stress | quadratic drag stress "
-              "| q* |", "|---|---|---|---|---|---|"]
-    for grain, part in (("light", steady[steady.rho_s < 2000]),
-                        ("sand", steady[steady.rho_s >= 2000]), ("all", steady)):
+    lines += ["", "Geometric mean of each ratio (log10 standard deviation) against its "
+              "band, over the steady runs and, for what it is worth, over every run's last "
+              "third, steady or not:", "",
+              "| runs | grain | n | U / U_ref | log law stress | quadratic drag stress "
+              "| q* |", "|---|---|---|---|---|---|---|"]
+    groups = []
+    for which, rows in (("steady", steady), ("every run", table)):
+        groups += [(which, "light", rows[rows.rho_s < 2000]),
+                   (which, "sand", rows[rows.rho_s >= 2000]), (which, "all", rows)]
+    for which, grain, part in groups:
         if part.empty:
             continue
         cells = []
@@ -297,5 +330,5 @@ def flume_section(table) -> list:
             s = geometric_summary(part[column])
             verdict = "inside" if _inside(s["geometric_mean"], band) else "outside"
             cells.append(f"{s['geometric_mean']:.2f} ({s['log10_sd']:.2f}), {verdict}")
-        lines.append(f"| {grain} | {len(part)} | " + " | ".join(cells) + " |")
+        lines.append(f"| {which} | {grain} | {len(part)} | " + " | ".join(cells) + " |")
     return lines + [""]

@@ -79,12 +79,16 @@ rule flume_run:
 
 
 rule flume_check:
-    """The flume check's table, one row a run (copy it to docs/validation/flume_runs.csv
-    to render it into docs/validation.md)."""
+    """The flume check's table, one row a run, scored from the runs' series (copy it to
+    docs/validation/flume_runs.csv to render it into docs/validation.md)."""
     input:
-        expand("results/validation/flume/{run}.json", run=config["flume"]["runs"]),
+        scores=expand("results/validation/flume/{run}.json", run=config["flume"]["runs"]),
+        series=expand("results/validation/flume/{run}_series.csv",
+                      run=config["flume"]["runs"]),
     output:
         "results/validation/flume.csv",
+    params:
+        dp=config["flume"]["dp"],
     conda:
         "../envs/sph.yaml"
     log:
