@@ -401,7 +401,8 @@ def test_a_grain_above_the_repose_surface_lets_go_without_flow():
 def test_a_sliding_grain_on_a_bed_phi_holds_feels_coulomb_friction(slope):
     """A released grain sliding at 0.1 m/s with no flow to drive it, on a bed gentler
     than phi: decelerated by tan(phi) cos(theta) g rho'/rho against its velocity (the
-    Coulomb friction of its buoyant weight; exact, the formula is evaluated as is)."""
+    Coulomb friction of its buoyant weight; exact, the formula is evaluated as is). It
+    checks the implementation only: the expected value is the same expression."""
     held, vx, _, rp, ax = _one_grain(0.0, speed=0.1, held=False, slope=slope)
     assert not held and vx == 0.1
     expected = -math.tan(math.radians(31.0)) * 9.81 * 324.0 / 1324.0 / math.hypot(1, slope)

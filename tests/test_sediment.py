@@ -594,7 +594,9 @@ def test_erosion_onset_is_at_the_shields_stress_of_the_grain():
     PVC (theta_c = 0.0428, 0.79 Pa), not taken from the code. The outputs, 0.02 s apart,
     see the stress rise by under 15 % of tau_c near the onset, so the last stress without
     a release is above 0.8 tau_c and the first with one below 1.2 tau_c: a threshold 1.5x
-    off either way fails one of the two."""
+    off either way fails one of the two. The stress is the model's own (its wall law), so
+    this checks the release rule against that stress, not the stress: the flume check
+    (tests/test_flume.py) holds the stress to the flow's momentum balance."""
     tau_c = 0.0428 * 540 * 9.81 * 0.0035
     samples = []
 
@@ -646,7 +648,10 @@ def test_wong_parker_carries_about_half_the_mpm_flux_in_the_same_channel():
     """Two runs of the channel, MPM and Wong & Parker (2006) on the same threshold: the
     measured fluxes are in the ratio of the laws' coefficients, 3.97 / 8 = 0.50, to within
     the bed stresses of the two runs differing by some per cent (flux ~ stress^1.5):
-    band [0.4, 0.6]."""
+    band [0.4, 0.6]. The ratio is the one the bed-load speed limit imposes (each law's
+    own flux for its stress), so this checks that the limit carries each law through the
+    particles, not which law is right: the flume check compares the flux with
+    measurements."""
     mpm = _law_fluxes("meyer_peter_muller")[:, 0]
     wong_parker = _law_fluxes("wong_parker")[:, 0]
     ratio = wong_parker / mpm

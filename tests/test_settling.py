@@ -154,7 +154,11 @@ def test_a_lone_grain_settles_at_the_hindered_fall_velocity_of_cheng():
     14-spacing path carries up to ~1 dp / path = 7 %, and the partner below is off the
     vertical by up to 45 deg) and 8 % for the spread of published fall-velocity laws for
     such grains (Ferguson & Church 2004, which the model uses, give 0.151 m/s). It falls
-    straight (drift under 1 dp); the exchanges do the settling."""
+    straight (drift under 1 dp); the exchanges do the settling.
+    What it checks is the implementation of the settling exchanges: Cheng's velocity is
+    an independent reference, but the hindrance is the model's own law at the model's own
+    c_v (a mixture particle is a suspension of grains at (1 - n) c_v, hindered by
+    construction), so a wrong hindrance would pass."""
     sim, pid = lone_grain()
     track = _track(sim, pid, 1.5)
     late = track[:, 0] >= 0.1
