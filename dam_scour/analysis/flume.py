@@ -70,13 +70,20 @@ def reference_velocity(row, depth=None, g=9.81) -> float:
     return u * (depth / row.depth) ** (0.5 + depth_exponent())
 
 
-def depth_exponent(data=None) -> float:
-    """b of the runs' resistance law U / u* = a (h / d)^b, u* the bed's friction velocity
-    sqrt(tau_bed / rho), fitted in log10 over all runs (0.128; the runs scatter about
-    it by 0.024 in log10 U)."""
+def resistance_law(data=None):
+    """(b, scatter) of the runs' resistance law U / u* = a (h / d)^b, u* the bed's
+    friction velocity sqrt(tau_bed / rho), fitted in log10 over all runs: b = 0.128, and
+    the runs scatter about it by 0.024 in log10 U (a standard deviation)."""
     d = flume_runs() if data is None else data
     u_star = np.sqrt(d.shields * (d.rho_s - d.rho) * 9.81 * d.d / d.rho)
-    return float(np.polyfit(np.log10(d.depth / d.d), np.log10(d.velocity / u_star), 1)[0])
+    x, y = np.log10(d.depth / d.d), np.log10(d.velocity / u_star)
+    b, a = np.polyfit(x, y, 1)
+    return float(b), float(np.std(y - (a + b * x), ddof=2))
+
+
+def depth_exponent(data=None) -> float:
+    """b of the runs' resistance law (`resistance_law`)."""
+    return resistance_law(data)[0]
 
 
 def settle_time(row, g=9.81, shortest=16.0, longest=90.0) -> float:
@@ -109,8 +116,9 @@ class FlumeProbe:
         self.rows = []
         rp = sim.model.rheology
         c_d = log_law_drag_coefficient(rp.shear_height, rp.roughness, rp.von_karman)
-        self.drag_roots = {"log_law": 0.0, "quadratic_drag": math.sqrt(
-            rp.drag_root ** 2 if rp.drag_root > 0.0 else c_d)}
+        # the scene's own C_D where its closure is the quadratic drag, else the derived one
+        self.drag_roots = {"log_law": 0.0, "quadratic_drag": (
+            rp.drag_root if rp.drag_root > 0.0 else math.sqrt(c_d))}
         n = sim.sediment.n_columns
         self.scratch = [np.zeros(n) for _ in range(4)]
 
@@ -240,16 +248,6 @@ def geometric_summary(ratios) -> dict:
             "log10_sd": float(logs.std(ddof=1)) if logs.size > 1 else math.nan}
 
 
-def resistance_scatter(data=None) -> float:
-    """The standard deviation of log10 U of the runs about their resistance law
-    (`depth_exponent`): 0.024, the runs' own scatter in velocity."""
-    d = flume_runs() if data is None else data
-    u_star = np.sqrt(d.shields * (d.rho_s - d.rho) * 9.81 * d.d / d.rho)
-    x, y = np.log10(d.depth / d.d), np.log10(d.velocity / u_star)
-    b, a = np.polyfit(x, y, 1)
-    return float(np.std(y - (a + b * x), ddof=2))
-
-
 def bands() -> dict:
     """The band of each score's ratio, each from the data or from a stated physical
     bound, never from the model's result:
@@ -262,7 +260,7 @@ def bands() -> dict:
       velocity (0.89-1.20);
     - flux: a factor 2 either way, the runs' scatter about the published fits (a log10
       standard deviation of 0.2-0.35)."""
-    f = 10 ** (2.0 * resistance_scatter())
+    f = 10 ** (2.0 * resistance_law()[1])
     z_ref, d = 0.02, 0.0052
 
     def tau(k_s):  # rho u*^2 of a fixed velocity at z_ref, relative

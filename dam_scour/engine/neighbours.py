@@ -218,10 +218,8 @@ class NeighbourList:
     def wake(self, x, z, woken):
         """Particles (indices) that started to move since the last build: they and their
         kept rows become active, and the step's list is selected again at the last
-        radius. Returns the indices whose rows were empty and now are not."""
-        asleep = ~self.active
+        radius where a row was woken."""
+        before = int(np.count_nonzero(self.active))
         _wake(woken, self._kept.table, self._kept.count, self.active)
-        newly = np.flatnonzero(asleep & self.active)
-        if newly.size:
+        if np.count_nonzero(self.active) > before:
             self.select(x, z, self.radius)
-        return newly

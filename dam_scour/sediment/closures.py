@@ -24,7 +24,7 @@ from dam_scour.sediment.skeleton import (
     smoothed_surface,
     volume_tops,
 )
-from dam_scour.sediment.yielding import TALLY_SIZE, apply_speed_cap, update_holds
+from dam_scour.sediment.yielding import RELEASES, TALLY_SIZE, apply_speed_cap, update_holds
 
 COLUMN_FIELDS = ("top", "surface", "slope", "repose", "tau_b", "u_sum", "u_weight",
                  "u_volume")
@@ -88,12 +88,13 @@ class SedimentClosures:
         self._skeleton(p)
         t = lap("skeleton", t)
         if rp.rigid_unyielded:
+            releases = self.hold_tally[RELEASES]
             np.copyto(self.held_before, p.frozen)
             update_holds(p.x, p.z, p.vx, p.vz, p.ax, p.az, p.mass, p.phase, p.is_fluid,
                          p.cv, SEDIMENT, self.column_x0, self.dp, col["top"], col["surface"],
                          col["slope"], col["repose"], col["tau_b"], rp, p.frozen,
                          p.speed_cap, self.hold_tally)
-            if wake is not None:
+            if wake is not None and self.hold_tally[RELEASES] > releases:
                 t = lap("rheology", t)
                 wake(np.flatnonzero(self.held_before & ~p.frozen))
                 t = wallclock.perf_counter()
