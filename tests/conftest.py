@@ -19,6 +19,16 @@ import pytest  # noqa: E402
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def pytest_configure(config):
+    """Under pytest-xdist each worker stands for one of the machine's cores: one Numba
+    thread each, so two workers do not contend for both cores (runs are the same on any
+    number of threads: tests/test_stability.py)."""
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        import numba
+
+        numba.set_num_threads(1)
+
+
 @pytest.fixture(scope="session")
 def ko_data():
     """Koshizuka & Oka (1996) front positions: T = t sqrt(2g/L), Z = x/L (shipped with

@@ -14,10 +14,14 @@ from dam_scour.phases import SEDIMENT
 from dam_scour.scene.geometry import has_water, rest_density
 from dam_scour.sediment.bedload_laws import LAWS, POWER
 from dam_scour.sediment.rheology import (
+    BINGHAM_CROSS,
+    MU_I,
+    MU_J,
     RheologyParams,
     drucker_prager,
     ferguson_church,
     soulsby_whitehouse_shields,
+    stokes_number,
 )
 from dam_scour.sediment.skeleton import log_law_drag_coefficient
 
@@ -145,6 +149,32 @@ def shear_cover(sed) -> dict:
     return {"shear_cover_start": lo, "shear_cover_full": hi}
 
 
+def flow_law(sed, rho_w, mu_w, g_abs, saturated, rho_sat, h, c0, dp) -> dict:
+    """The law of released sediment (sediment.flow_law) and its constants: `granular`
+    takes mu(J) where the grain's Stokes number in the pore water is below 1 (a viscous
+    fall), mu(I) otherwise and always in air (Courrech du Pont et al. 2003). Its plateau
+    is the viscosity whose viscous time step equals the acoustic one, 0.125 h c0 rho,
+    times sediment.plateau_factor: it costs no step."""
+    name = sed["flow_law"]
+    if name == "granular":
+        st = stokes_number(sed["density"], rho_w, mu_w, sed["grain_diameter"], g_abs,
+                           sed["friction_angle_deg"]) if saturated else math.inf
+        name = "mu_i" if st >= 1.0 else "mu_j"
+    code = {"bingham_cross": BINGHAM_CROSS, "mu_i": MU_I, "mu_j": MU_J}[name]
+    if code == MU_J and not saturated:
+        raise InputError("sediment.flow_law", "mu_j needs a pore fluid (water in the scene)")
+    viscous = code == MU_J
+    return {"flow_law": code,
+            "friction_static": math.tan(math.radians(sed["friction_angle_deg"])),
+            "friction_rise": sed["viscous_friction_rise" if viscous else "friction_rise"],
+            "number_0": sed["viscous_number_0" if viscous else "inertial_number_0"],
+            "solid_fraction": 1.0 - sed["porosity"],
+            "grain_diameter": sed["grain_diameter"], "grain_density": sed["density"],
+            "plateau_viscosity": sed["plateau_factor"] * 0.125 * h * c0 * rho_sat,
+            "contact_pressure": 0.5 * dp * g_abs * (rho_sat - rho_w if saturated
+                                                    else rho_sat)}
+
+
 def build_model(values) -> Model:
     ph = values["physics"]
     dp = values["resolution"]["dp"]
@@ -168,6 +198,10 @@ def build_model(values) -> Model:
     mu_b = sed["bingham_viscosity"] if sed else mu_w
     rigid = bool(sed) and sed["unyielded"] == "rigid"
     mu0 = sed["released_mu0_factor" if rigid else "mu0_factor"] * mu_b if sed else mu_w
+    law = flow_law(sed, rho_w, mu_w, abs(g), has_water(values), rho_s, h, c0, dp) if sed \
+        else {"flow_law": BINGHAM_CROSS}
+    if law["flow_law"] != BINGHAM_CROSS:
+        mu0 = law["plateau_viscosity"]
     mu = np.array([mu_w, mu0])
     rheology = None
     if with_sediment:
@@ -190,17 +224,22 @@ def build_model(values) -> Model:
             cohesion=sed["cohesion"],
             rho_buoyant=rho_buoyant,
             critical_stress=critical_stress(sed, rho_w, mu_w, abs(g)) if saturated else 0.0,
-            rest_speed=sed["rest_speed"], hold_ratio=sed["hold_ratio"],
+            rest_speed=sed["rest_speed"],
+            # a granular flow law holds a grain where it is quasi-static and the flow's
+            # drive is below its strength, and brakes nothing: the law decelerates it
+            hold_ratio=sed["hold_ratio"] if law["flow_law"] == BINGHAM_CROSS else 1.0,
             **bedload(sed, rho_w, mu_w, abs(g), saturated),
             stopping_deceleration=(tan_phi * abs(g) * rho_buoyant / rho_s
-                                   if sed["stopping"] == "coulomb" else 0.0),
+                                   if sed["stopping"] == "coulomb"
+                                   and law["flow_law"] == BINGHAM_CROSS else 0.0),
             surface_smoothing=sed["surface_smoothing"], shear_height=sed["shear_height"],
             **shear_cover(sed),
             roughness=sed["roughness_factor"] * sed["grain_diameter"],
             drag_root=(math.sqrt(drag_coefficient(sed, ph["von_karman"]))
                        if sed["bed_shear"] == "quadratic_drag" else 0.0),
             von_karman=ph["von_karman"],
-            **settling(sed, rho_w, mu_w, abs(g), saturated))
+            **settling(sed, rho_w, mu_w, abs(g), saturated),
+            **law)
     diffusion = ph["density_diffusion"]
     delta_coef = 0.0 if diffusion == "none" else 2.0 * ph["delta"] * h * c0
     fp = ForceParams(

@@ -146,6 +146,22 @@ SCHEMA = {
         # a released bed particle that only its speed keeps from being held is slowed by
         # the Coulomb friction of its buoyant weight (coulomb) or left to the viscosity
         "stopping": Param("choice", "coulomb", choices=("coulomb", "none")),
+        # the law of released sediment (docs/sediment_model.md): the Bingham-Cross
+        # viscosity, stopped by the hold's rest_speed and the brake (bingham_cross), or a
+        # dense granular-flow friction tau = mu p' whose grains are held again where the
+        # law is quasi-static: mu(I) (mu_i, Jop et al. 2006), mu(J) (mu_j, Boyer et al.
+        # 2011), or the one the scene's Stokes number selects (granular)
+        "flow_law": Param("choice", "bingham_cross",
+                          choices=("bingham_cross", "granular", "mu_i", "mu_j")),
+        # mu_2 - mu_s and I_0 of mu(I) (Jop et al. 2006, glass beads); mu_2 - mu_1 and
+        # J_0 of mu(J) (Boyer et al. 2011); mu_s = tan(phi) of the material in both
+        "friction_rise": _pos(0.26, hi=2.0),
+        "inertial_number_0": _pos(0.279, hi=10.0),
+        "viscous_friction_rise": _pos(0.38, hi=2.0),
+        "viscous_number_0": _pos(0.005, hi=1.0),
+        # the regularisation plateau of the friction law's viscosity, in units of the
+        # viscosity whose time step equals the acoustic one (0.125 h c0 rho)
+        "plateau_factor": _pos(4.0, hi=100.0),
         # a bed-load limit (docs/sediment_model.md): released bed grains the flow drives
         # move no faster than the sheared layer (at least one particle thick) carrying
         # the flux of a published law (sediment/bedload_laws.py), e.g. Meyer-Peter &

@@ -91,9 +91,10 @@ class SedimentClosures:
             releases = self.hold_tally[RELEASES]
             np.copyto(self.held_before, p.frozen)
             update_holds(p.x, p.z, p.vx, p.vz, p.ax, p.az, p.mass, p.phase, p.is_fluid,
-                         p.cv, SEDIMENT, self.column_x0, self.dp, col["top"], col["surface"],
-                         col["slope"], col["repose"], col["tau_b"], rp, p.frozen,
-                         p.speed_cap, self.hold_tally)
+                         p.cv, p.gxx, p.gxz, p.gzx, p.gzz, p.p_eff, SEDIMENT,
+                         self.column_x0, self.dp, col["top"], col["surface"], col["slope"],
+                         col["repose"], col["tau_b"], rp, p.frozen, p.speed_cap,
+                         self.hold_tally)
             if wake is not None and self.hold_tally[RELEASES] > releases:
                 t = lap("rheology", t)
                 wake(np.flatnonzero(self.held_before & ~p.frozen))

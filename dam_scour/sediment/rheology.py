@@ -65,6 +65,26 @@ class RheologyParams(NamedTuple):
     settling_velocity: float
     grain_fraction: float
     hindered_exponent: float
+    # the law of released sediment (sediment.flow_law): BINGHAM_CROSS, MU_I or MU_J; the
+    # friction law's mu_s (tan phi), its rise to mu_2 and I_0 (or J_0), the solid
+    # fraction in mu(J)'s hydrodynamic term, the grain's diameter (m) and density
+    # (kg/m3), and the regularisation plateau eta_max (Pa s)
+    flow_law: int
+    friction_static: float
+    friction_rise: float
+    number_0: float
+    solid_fraction: float
+    grain_diameter: float
+    grain_density: float
+    plateau_viscosity: float
+    # Pa, the least contact pressure of a bed grain: the buoyant weight of the half
+    # particle above its centre, rho' g dp / 2 (a one-particle layer has p' = 0 on the
+    # smoothed surface, yet bears its weight)
+    contact_pressure: float
+
+
+# sediment.flow_law
+BINGHAM_CROSS, MU_I, MU_J = 0, 1, 2
 
 
 def drucker_prager(phi_deg, cohesion):
@@ -112,6 +132,42 @@ def vand_viscosity(cv, mu_water):
     return mu_water * math.exp(2.5 * cv / (1.0 - 39.0 / 64.0 * cv))
 
 
+@njit(cache=True)
+def granular_friction(gamma_dot, p_eff, rp):
+    """The friction coefficient mu = tau / p' of dense grains sheared at gamma_dot under
+    p' > 0: mu(I) = mu_s + (mu_2 - mu_s) / (1 + I_0 / I), I = gdot d sqrt(rho_s / p')
+    (Jop, Forterre & Pouliquen 2006), or mu(J) = mu_1 + (mu_2 - mu_1) / (1 + J_0 / J) + J
+    + 5/2 phi J^(1/2), J = eta_f gdot / p' (Boyer, Guazzelli & Pouliquen 2011)."""
+    if rp.flow_law == MU_I:
+        number = gamma_dot * rp.grain_diameter * math.sqrt(rp.grain_density / p_eff)
+        extra = 0.0
+    else:
+        number = rp.mu_water * gamma_dot / p_eff
+        extra = number + 2.5 * rp.solid_fraction * math.sqrt(number)
+    return rp.friction_static + rp.friction_rise * number / (rp.number_0 + number) + extra
+
+
+@njit(cache=True)
+def granular_viscosity(gamma_dot, p_eff, rp):
+    """eta = mu(I or J) p' / gdot, regularised: at most the plateau eta_max (below the
+    shear rate mu p' / eta_max the law is its unyielded branch), at least the pore
+    fluid's viscosity; p' at least the contact pressure of a grain's own weight."""
+    p_eff = max(p_eff, rp.contact_pressure)
+    stress = granular_friction(gamma_dot, p_eff, rp) * p_eff
+    if stress >= rp.plateau_viscosity * gamma_dot:
+        return rp.plateau_viscosity
+    return max(stress / gamma_dot, rp.mu_water)
+
+
+@njit(cache=True)
+def quasi_static(gamma_dot, p_eff, rp):
+    """A grain of the friction law at rest: its shear rate in the regularisation plateau,
+    eta_max gdot below the yield stress mu_s p', so that the law's stress is the creep of
+    the plateau, not a flow (sediment/yielding.py holds it)."""
+    return rp.plateau_viscosity * gamma_dot < rp.friction_static * max(p_eff,
+                                                                        rp.contact_pressure)
+
+
 @njit(parallel=True, cache=True)
 def sediment_viscosity(gxx, gxz, gzx, gzz, cv, p_eff, phase, is_fluid, sed_phase, rp,
                        mu, gamma_dot):
@@ -123,9 +179,21 @@ def sediment_viscosity(gxx, gxz, gzx, gzz, cv, p_eff, phase, is_fluid, sed_phase
         gamma_dot[a] = gd
         if cv[a] < rp.suspension_fraction:
             mu[a] = vand_viscosity(cv[a], rp.mu_water)
+        elif rp.flow_law != BINGHAM_CROSS:
+            mu[a] = granular_viscosity(gd, p_eff[a], rp)
         else:
             tau_y = yield_stress(p_eff[a], rp.yield_slope, rp.yield_intercept)
             mu[a] = cross_viscosity(tau_y, gd, rp.mu_bingham, rp.mu0)
+
+
+def stokes_number(grain_density, rho_fluid, mu_fluid, grain_diameter, g_abs, phi_deg):
+    """Courrech du Pont et al.'s (2003) Stokes number of a grain falling under gravity on
+    a slope at the friction angle, sqrt(rho_s (rho_s - rho_f) g sin(phi) d^3) /
+    (18 sqrt(2) eta_f): the ratio of its fall's inertia to the fluid's drag; below about
+    1 the flow is viscous (mu(J)), above it inertial (mu(I))."""
+    weight = grain_density * (grain_density - rho_fluid) * g_abs * math.sin(
+        math.radians(phi_deg)) * grain_diameter ** 3
+    return math.sqrt(max(weight, 0.0)) / (18.0 * math.sqrt(2.0) * mu_fluid)
 
 
 def ferguson_church(grain_diameter, relative_density, kinematic_viscosity, g_abs, c1, c2):

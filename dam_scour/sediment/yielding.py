@@ -41,6 +41,7 @@ import math
 from numba import njit
 
 from dam_scour.sediment.bedload_laws import bedload_flux
+from dam_scour.sediment.rheology import BINGHAM_CROSS, quasi_static, shear_rate
 from dam_scour.sediment.skeleton import column_of, unsupported
 
 # entries of the tally array update_holds accumulates into
@@ -88,14 +89,17 @@ def lifted_bed_load(z, z_s, top, tau_b, dp, yp):
 
 
 @njit(cache=True)
-def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_lo, dp,
-                 top, surface, slope, repose, tau_b, yp, frozen, speed_cap, tally):
+def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx, gzz,
+                 p_eff, sed_phase, x_lo, dp, top, surface, slope, repose, tau_b, yp,
+                 frozen, speed_cap, tally):
     """One pass of the hold/release state machine of the module docstring; adds the
     Coulomb deceleration of stopping particles to (ax, az) and sets the bed-load speed
     limit of driven ones (inf: none), which apply_speed_cap applies once the step's
-    velocity is known."""
+    velocity is known. With a granular flow law a stopping particle is at rest where the
+    law is quasi-static (rheology.quasi_static), not below rest_speed."""
     ncol = surface.shape[0]
     rest2 = yp.rest_speed * yp.rest_speed
+    by_speed = yp.flow_law == BINGHAM_CROSS
     for a in range(x.shape[0]):
         speed_cap[a] = math.inf
         if not (is_fluid[a] and phase[a] == sed_phase):
@@ -125,7 +129,16 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, sed_phase, x_l
         else:
             speed2 = vx[a] * vx[a] + vz[a] * vz[a]
             stopping = ratio < yp.hold_ratio and not excess
-            if stopping and speed2 >= rest2:
+            if by_speed:
+                resting = speed2 < rest2
+            else:
+                # in the law's plateau and not driven faster: a grain the forces still
+                # accelerate is not at rest, however slowly it shears
+                resting = quasi_static(shear_rate(gxx[a], gxz[a], gzx[a], gzz[a]),
+                                       p_eff[a], yp) and ax[a] * vx[a] + az[a] * vz[a] <= 0.0
+            if stopping and not resting:
+                if yp.stopping_deceleration <= 0.0 or speed2 <= 0.0:
+                    continue  # no brake: the flow law alone decelerates it
                 # the normal load on a bed sloping at slope[c] is cos(theta) of the weight
                 brake = yp.stopping_deceleration / math.sqrt(
                     speed2 * (1.0 + slope[c] * slope[c]))
