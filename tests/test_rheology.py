@@ -363,7 +363,8 @@ def _one_grain(tau_b, speed=0.0, held=True, depth_top=0.0, excess=False, dp=0.01
     ax = np.zeros(1)
     cap = np.zeros(1)
     update_holds(np.array([0.005]), z, vx, np.zeros(1), ax, np.zeros(1), np.array([0.13]),
-                 np.ones(1, np.int32), np.ones(1, np.bool_), np.array([cv]), 1, 0.0, dp,
+                 np.ones(1, np.int32), np.ones(1, np.bool_), np.array([cv]),
+                 *(np.zeros(1) for _ in range(5)), 1, 0.0, dp,
                  np.array([top]), surface, np.array([slope]), repose, np.array([tau_b]), rp,
                  frozen, cap, tally)
     if with_cap:

@@ -68,19 +68,20 @@ class RheologyParams(NamedTuple):
     # the law of released sediment (sediment.flow_law): BINGHAM_CROSS, MU_I or MU_J; the
     # friction law's mu_s (tan phi), its rise to mu_2 and I_0 (or J_0), the solid
     # fraction in mu(J)'s hydrodynamic term, the grain's diameter (m) and density
-    # (kg/m3), and the regularisation plateau eta_max (Pa s)
-    flow_law: int
-    friction_static: float
-    friction_rise: float
-    number_0: float
-    solid_fraction: float
-    grain_diameter: float
-    grain_density: float
-    plateau_viscosity: float
+    # (kg/m3), and the regularisation plateau eta_max (Pa s); the defaults are the
+    # Bingham-Cross law's, which reads none of them
+    flow_law: int = 0  # BINGHAM_CROSS
+    friction_static: float = 0.0
+    friction_rise: float = 0.0
+    number_0: float = 1.0
+    solid_fraction: float = 0.0
+    grain_diameter: float = 0.0
+    grain_density: float = 0.0
+    plateau_viscosity: float = 0.0
     # Pa, the least contact pressure of a bed grain: the buoyant weight of the half
     # particle above its centre, rho' g dp / 2 (a one-particle layer has p' = 0 on the
     # smoothed surface, yet bears its weight)
-    contact_pressure: float
+    contact_pressure: float = 0.0
 
 
 # sediment.flow_law
