@@ -10,6 +10,9 @@ from numba import njit
 from dam_scour.engine.cells import counting_sort, make_grid
 from dam_scour.engine.forces import bits_float, float_bits
 from dam_scour.engine.neighbours import NeighbourList
+from dam_scour.phases import SEDIMENT
+
+COLUMN_LENGTH = 0.1  # m, the granular_column scene's column.length
 
 
 def mpm_bulk_flux_pvc(tau_b, tau_c):
@@ -110,3 +113,40 @@ def check_cf(path):
             assert var.dtype.kind != "i" or var.dtype.itemsize == 4, name
             if var.ndim >= 1 and name not in nc.dimensions:
                 assert var.filters()["zlib"], name
+
+
+def lube_runout(a):
+    """(low, high) of Lube et al.'s run-out dL / L at aspect ratio a: one value in either
+    regime, and the span of the two laws in the transition 1.8 < a < 2.8, where they
+    report no single fit."""
+    if a < 1.8:
+        return 1.2 * a, 1.2 * a
+    if a > 2.8:
+        return 1.9 * a ** (2.0 / 3.0), 1.9 * a ** (2.0 / 3.0)
+    laws = (1.2 * a, 1.9 * a ** (2.0 / 3.0))
+    return min(laws), max(laws)
+
+
+def collapse(aspect_ratio, *overrides, t_end=1.5):
+    """(run-out dL / L, final height / L, time to rest in s) of one collapse; the front
+    is the third-farthest grain (one grain thrown ahead is not the deposit), the rest the
+    last instant with a kinetic energy above 1 % of its peak."""
+    from dam_scour.run import start
+
+    run = start("granular_column", [f"column.aspect_ratio={aspect_ratio}", *overrides],
+                t_end=t_end)
+    sim, rows = run.sim, []
+
+    def sample(s):
+        p = s.p
+        sed = p.is_fluid & (p.phase == SEDIMENT)
+        x = np.sort(p.x[sed])
+        ke = 0.5 * np.sum(p.mass[sed] * (p.vx[sed] ** 2 + p.vz[sed] ** 2))
+        rows.append((s.t, x[-3], p.z[sed].max(), ke))
+
+    sim.run(t_end, 0.02, on_output=sample, progress=False)
+    t, front, top, ke = np.array(rows).T
+    half = 0.5 * sim.model.dp
+    moving = np.flatnonzero(ke > 0.01 * ke.max())
+    length = COLUMN_LENGTH
+    return (front[-1] + half - length) / length, (top[-1] + half) / length, t[moving[-1]]

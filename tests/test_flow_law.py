@@ -1,17 +1,23 @@
 """The granular flow law of released sediment (sediment.flow_law, sediment/rheology.py).
 
 The first tests check only the implementation: the law's formulas at points where their
-value is known by hand, and the choice of mu(I) or mu(J) by the Stokes number. The last
-one is emergent: a dry layer on an incline, integrated by the SPH, must reach the steady
-profile the local law implies (Bagnold's), which nothing in the code imposes: the stress
-each particle feels comes from the discretised viscous term with its own shear-rate
-estimate, the pressure from the column's overburden.
+value is known by hand, and the choice of mu(I) or mu(J) by the Stokes number. The others
+are emergent:
+- a dry layer on an incline, integrated by the SPH, must reach the steady profile the
+  local law implies (Bagnold's), which nothing in the code imposes: the stress each
+  particle feels comes from the discretised viscous term with its own shear-rate
+  estimate, the pressure from the column's overburden. The plateau factor (4) was set on
+  this case (a factor 1 capped the layer's friction at dp 2.5 mm);
+- dry columns collapse under the law against Lube et al.'s (2005) measured run-out, a
+  case nothing was set on (bands as in tests/test_granular_column.py: 0.6-1.5 times the
+  measured law, the material dependence Balmforth & Kerswell 2005 found).
 """
 
 import math
 
 import numpy as np
 import pytest
+from helpers import collapse, lube_runout
 
 from dam_scour.run import start
 from dam_scour.scene.loader import load_scene
@@ -101,8 +107,9 @@ def test_an_inclined_layer_flows_at_the_friction_of_its_slope():
     depth-mean velocity, read back through Bagnold's profile, gives the friction the
     flow ran at. The momentum balance of a uniform layer demands tan(theta); the band,
     +-0.02, is the scatter of a material's measured friction coefficient (about 1 deg;
-    Pouliquen 1999). In velocity that is wide (+-25 %), because mu(I) is flat here: a
-    friction 0.01 off moves I by 16 %."""
+    Pouliquen 1999). In velocity that is wide (-29 % to +36 %), because mu(I) is flat
+    here: a friction 0.01 off moves I by 16 %. Steady: a rise under 3 % in the last
+    0.25 s, a fifth of what a friction 0.01 off would make."""
     theta = math.radians(35.0)
     run = start("inclined_layer", ["channel.length=0.1"], dp=0.005, t_end=4.0)
     sim, means = run.sim, []
@@ -119,3 +126,30 @@ def test_an_inclined_layer_flows_at_the_friction_of_its_slope():
     # could tell 35 from 36 deg)
     assert bagnold_mean_velocity(rp, math.radians(36.0), depth, phi) > \
         1.3 * bagnold_mean_velocity(rp, theta, depth, phi)
+
+
+def _collapse_under_mu_of_i(a):
+    runout, height, t_rest = collapse(a, "sediment.flow_law=mu_i", t_end=2.0)
+    low, high = lube_runout(a)
+    assert 0.6 * low < runout < 1.5 * high, runout
+    if a < 0.7:  # the top stays where it was (within a particle)
+        assert height == pytest.approx(a, abs=0.05)
+    else:  # a taller column slumps
+        assert height < 0.8 * a
+    return t_rest
+
+
+def test_a_low_dry_column_under_mu_of_i_runs_out_as_measured_collapses_do():
+    """a = 0.5, Lube et al.'s first regime (1.2 a): measured here 0.79 of it, at rest by
+    0.3 s (their 3 sqrt(H / g): 0.21 s; the band 0.5-2 times)."""
+    t_rest = _collapse_under_mu_of_i(0.5)
+    assert 0.5 < t_rest / (3.0 * math.sqrt(0.5 * 0.1 / 9.81)) < 2.0, t_rest
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("a", [2.0, 3.0])
+def test_taller_dry_columns_under_mu_of_i_run_out_as_measured_collapses_do(a):
+    """The transition (a = 2) and the second regime (a = 3, 1.9 a^(2/3)): measured here
+    0.69-0.86 and 0.84 of Lube's. Their time to rest is not asserted: grains on a face
+    steeper than phi are never held and creep on past 2 s (issue 50)."""
+    _collapse_under_mu_of_i(a)

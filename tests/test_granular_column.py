@@ -14,47 +14,9 @@ rests in 1.1 times their time; a = 2, 1.14 and 1.4 times."""
 
 import math
 
-import numpy as np
 import pytest
-
-from dam_scour.phases import SEDIMENT
-from dam_scour.run import start
-
-LENGTH = 0.1  # m, the scene's column.length
-
-
-def lube_runout(a):
-    """(low, high) of Lube et al.'s run-out dL / L at aspect ratio a: one value in either
-    regime, and the span of the two laws in the transition 1.8 < a < 2.8, where they
-    report no single fit."""
-    if a < 1.8:
-        return 1.2 * a, 1.2 * a
-    if a > 2.8:
-        return 1.9 * a ** (2.0 / 3.0), 1.9 * a ** (2.0 / 3.0)
-    laws = (1.2 * a, 1.9 * a ** (2.0 / 3.0))
-    return min(laws), max(laws)
-
-
-def collapse(aspect_ratio, *overrides, t_end=1.5):
-    """(run-out dL / L, final height / L, time to rest in s) of one collapse; the front
-    is the third-farthest grain (one grain thrown ahead is not the deposit), the rest the
-    last instant with a kinetic energy above 1 % of its peak."""
-    run = start("granular_column", [f"column.aspect_ratio={aspect_ratio}", *overrides],
-                t_end=t_end)
-    sim, rows = run.sim, []
-
-    def sample(s):
-        p = s.p
-        sed = p.is_fluid & (p.phase == SEDIMENT)
-        x = np.sort(p.x[sed])
-        ke = 0.5 * np.sum(p.mass[sed] * (p.vx[sed] ** 2 + p.vz[sed] ** 2))
-        rows.append((s.t, x[-3], p.z[sed].max(), ke))
-
-    sim.run(t_end, 0.02, on_output=sample, progress=False)
-    t, front, top, ke = np.array(rows).T
-    half = 0.5 * sim.model.dp
-    moving = np.flatnonzero(ke > 0.01 * ke.max())
-    return (front[-1] + half - LENGTH) / LENGTH, (top[-1] + half) / LENGTH, t[moving[-1]]
+from helpers import COLUMN_LENGTH as LENGTH
+from helpers import collapse, lube_runout
 
 
 @pytest.mark.parametrize("a", [0.5, 2.0])

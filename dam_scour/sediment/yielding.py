@@ -137,13 +137,14 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
                 resting = quasi_static(shear_rate(gxx[a], gxz[a], gzx[a], gzz[a]),
                                        p_eff[a], yp) and ax[a] * vx[a] + az[a] * vz[a] <= 0.0
             if stopping and not resting:
-                if yp.stopping_deceleration <= 0.0 or speed2 <= 0.0:
-                    continue  # no brake: the flow law alone decelerates it
-                # the normal load on a bed sloping at slope[c] is cos(theta) of the weight
-                brake = yp.stopping_deceleration / math.sqrt(
-                    speed2 * (1.0 + slope[c] * slope[c]))
-                ax[a] -= brake * vx[a]
-                az[a] -= brake * vz[a]
+                # no brake (stopping = none, or a granular law): the law decelerates it
+                if yp.stopping_deceleration > 0.0:
+                    # the normal load on a bed sloping at slope[c] is cos(theta) of the
+                    # weight; speed2 >= rest_speed^2 > 0 here
+                    brake = yp.stopping_deceleration / math.sqrt(
+                        speed2 * (1.0 + slope[c] * slope[c]))
+                    ax[a] -= brake * vx[a]
+                    az[a] -= brake * vz[a]
             elif yp.bedload_coefficient > 0.0 and not stopping and (
                     not excess or (yp.bedload_near_bed and ratio >= yp.hold_ratio)):
                 # the sheared layer carries the bed-load flux of its stress, whatever
