@@ -97,6 +97,7 @@ OPTIONS = [
     (["--set", "tank.lenght=3"], "tank.lenght", "did you mean 'tank.length'"),
     (["--set", "apron.length=.nan"], "apron.length", "finite"),
     (["--t-end", "1e300"], "time.t_end", "must be <="),
+    (["--set", "fluid.column.velocity_x=1e3"], "fluid.column.velocity_x", "out of range"),
     (["--set", "apron.length=" + "9" * 2000], "apron.length", "characters"),
 ]
 

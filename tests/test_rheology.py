@@ -31,11 +31,13 @@ from dam_scour.sediment.yielding import (
     BEDLOAD_KE,
     BEDLOAD_PX,
     HOLDS,
+    NARROW_FACE,
     RELEASES,
     REMOVED_ABS,
     TALLY_SIZE,
     apply_speed_cap,
     bedload_speed,
+    face_in_excess,
     update_holds,
 )
 
@@ -393,9 +395,37 @@ def test_a_buried_grain_needs_the_overburden_s_friction_too():
 def test_a_grain_above_the_repose_surface_lets_go_without_flow():
     assert not _one_grain(0.0, excess=True)[0]
     assert _one_grain(0.0, excess=False)[0]
-    # above the lattice's repose surface but on a bed that, smoothed over its fixed
-    # width, is gentler than phi (a grain one particle high on a flat floor): held
-    assert _one_grain(0.0, excess=True, slope=0.5)[0]
+    # wholly above the repose surface, but on a bed gentler than phi (smoothed) whose
+    # column's packed volume rises only 0.4 dp above it (a loosely stacked column, or a
+    # one-particle step): held; the same column over a smoothed slope steeper than phi,
+    # or a column 2 dp above the repose surface (a pillar), lets go
+    assert _one_grain(0.0, excess=True, top=0.084, slope=0.0)[0]
+    assert not _one_grain(0.0, excess=True, top=0.084, slope=1.0)[0]
+    assert not _one_grain(0.0, excess=True, slope=0.0)[0]
+
+
+def test_a_face_is_judged_at_the_particle_scale():
+    """face_in_excess on the repose surface of a flat lattice bed (10 particles deep):
+    one column raised by one particle is no face; raised by two (a pillar one particle
+    wide, which the surface smoothing's least-squares slope, 0 at its crest, would not
+    see) its top particle is, and only that one; a staircase at 30 deg (phi - 1: steps of
+    one particle, 1.73 columns apart on average) has none."""
+    dp, tan_phi = 0.01, math.tan(math.radians(31.0))
+
+    def in_excess(top):
+        repose = np.zeros_like(top)
+        repose_surface(top, dp, tan_phi, repose)
+        return [(c, k) for c in range(top.size) for k in range(int(round(top[c] / dp)))
+                if face_in_excess((k + 0.5) * dp, top[c], repose[c], 0.0, tan_phi, dp)
+                == NARROW_FACE]
+
+    flat = np.full(21, 10 * dp)
+    for rise, expected in ((1, []), (2, [(10, 11)])):
+        top = flat.copy()
+        top[10] += rise * dp
+        assert in_excess(top) == expected, rise
+    stair = dp * np.floor(np.arange(40) * math.tan(math.radians(30.0)) + 5.0)
+    assert in_excess(stair) == []
 
 
 @pytest.mark.parametrize("slope", [0.0, 0.5])
@@ -424,6 +454,25 @@ def test_no_friction_brake_where_the_grain_must_move(case):
     else:
         out = _one_grain(0.0, rp=_params(stopping_deceleration=0.0), **kwargs)
     assert not out[0] and out[4] == 0.0
+
+
+@pytest.mark.parametrize("carried", [False, True])
+def test_a_grain_the_bed_load_law_carries_nothing_for_is_stopping(carried):
+    """With a bed-load law (MPM) and a drive between hold_ratio and 1 of the strength: a
+    surface grain under 0.7 tau_c, where the law carries nothing, is stopping (braked, no
+    speed limit), not pinned by a limit of 0; a grain one dp down under 0.7 of its
+    strength (tau_b 18 times tau_c), which the law carries, is limited to the law's
+    speed and not braked. Implementation check."""
+    rp = _params(**MPM)
+    depth = 0.01 if carried else 0.0
+    strength = rp.critical_stress + rp.tan_phi * 324.0 * 9.81 * depth
+    out = _one_grain(0.7 * strength, speed=0.1, held=False, depth_top=depth, rp=rp,
+                     with_cap=True)
+    assert not out[0]
+    if carried:
+        assert out[4] == 0.0 and out[5] == bedload_speed(0.7 * strength, 0.01, rp) > 0.0
+    else:
+        assert out[4] < 0.0 and out[5] == math.inf
 
 
 @pytest.mark.parametrize("tau_factor, speed, held_after", [
@@ -468,14 +517,14 @@ def test_the_sheared_layer_at_the_bed_load_speed_carries_the_mpm_flux_at_every_d
     ("stopping", False),  # no drive: the Coulomb brake, not the bed-load limit
     ("face", False),  # scope bed: a face steeper than phi fails under gravity
     ("off", False),  # sediment.bedload = none
-    # bedload_scope = near_bed: what the flow drives off a face is bed load; a face with
-    # no drive fails under gravity, unlimited
-    ("face, near_bed", True),
+    # bedload_scope = near_bed: a face in excess fails under gravity, unlimited, with or
+    # without a drive (a limit would pin it under a current below the Shields stress)
+    ("face, near_bed", False),
     ("face, near_bed, no drive", False),
 ])
 def test_the_bed_load_limit_applies_to_driven_bed_grains_only(case, limited):
-    """sediment.bedload_scope = bed (_params): only driven bed grains are limited;
-    near_bed adds the grains the flow drives off a face."""
+    """sediment.bedload_scope = bed (_params): only driven bed grains are limited, and
+    under near_bed no face in excess is either (near_bed adds lifted grains, below)."""
     rp = _params(**(NEAR_BED if "near_bed" in case else MPM))
     dp = 0.01
     bottom = rp.critical_stress + rp.tan_phi * 324.0 * 9.81 * dp  # strength at its bottom

@@ -230,6 +230,68 @@ def test_face_diagnostic_reads_the_built_slope():
             math.atan(t + stair)), (angle, got)
 
 
+def _mound(current):
+    """A PVC mound with vertical faces, 8 cm long and 4 cm high, on a 4 cm bed in a
+    periodic channel under 10 cm of water flowing at `current` m/s from t = 0 (a body
+    force of 0.004 m/s2 keeps it going); 1 s at dp = 5 mm. Returns the steepest face of
+    the bed measure over 25 mm on the lee side (downstream of the crest) and on the
+    stoss side, and the largest bed shear stress over tau_c seen at any output."""
+    from dam_scour.diagnostics import steepest_face
+
+    raw = {"tank": {"length": 0.4, "height": 0.2, "periodic_x": True},
+           "sediment": {"material": "pvc", "unyielded": "rigid"},
+           "fluid": {"bed": {"phase": "sediment", "x": [0.0, 0.4], "z": [0.0, 0.04]},
+                     "water": {"phase": "water", "x": [0.0, 0.4], "z": [0.04, 0.14],
+                               "velocity_x": current},
+                     "mound": {"phase": "sediment", "x": [0.15, 0.23], "z": [0.04, 0.08]}},
+           "physics": {"body_force_x": 0.004 if current else 0.0},
+           "resolution": {"dp": 0.005}, "time": {"t_end": 1.0, "output_interval": 0.1}}
+    sim = Simulation(Scene(raw, "mound"))
+    rec = Recorder(sim)
+    drive = []
+
+    def sample(s):
+        rec.sample(s)
+        drive.append(np.nanmax(s.sediment.columns["tau_b"]) / s.model.rheology.critical_stress)
+    sim.run(1.0, 0.1, on_output=sample, progress=False)
+    m = series(rec, "sediment_mass")
+    assert np.all(m == m[0]) and series(rec, "n_outside").max() == 0
+    zb, x = np.asarray(rec.profiles["bed_elevation"][-1]), rec.x
+    lee, _ = steepest_face(zb, x, (x > 0.19) & (x < 0.32), 5)
+    stoss, _ = steepest_face(zb, x, (x > 0.08) & (x < 0.19), 5)
+    return lee, stoss, max(drive)
+
+
+# A face at rest stands at the friction angle (REST_BAND, as the whole-face fit above);
+# the steepest 25 mm of the bed measure reads a built face within atan(tan +- dp / 25 mm)
+# (test_face_diagnostic_reads_the_built_slope), so the band widens by that staircase
+MOUND_BAND = tuple(math.degrees(math.atan(math.tan(math.radians(a)) + s * 0.2))
+                   for a, s in zip(REST_BAND, (-1.0, 1.0), strict=True))
+
+
+def test_vertical_faces_of_a_mound_fail_to_phi_in_still_water():
+    """Both 90 deg faces of the mound fail and come to stand in MOUND_BAND within 1 s
+    (measured 35.8 deg; 41.8 before narrow faces were released and the bed-load limit
+    left faces alone)."""
+    lee, stoss, drive = _mound(0.0)
+    assert drive < 0.01  # no current
+    assert MOUND_BAND[0] <= lee <= MOUND_BAND[1] and MOUND_BAND[0] <= stoss <= MOUND_BAND[1], (
+        lee, stoss)
+
+
+def test_a_face_fails_under_a_current_below_the_shields_stress():
+    """The same mound under a 0.15 m/s current whose bed shear stress stays below the
+    Shields stress (checked), so that the flow carries no grain: the lee face fails to
+    MOUND_BAND as in still water (measured 36.4 deg). The bed-load limit once pinned it
+    (the law's flux, and so its speed limit, is 0 below the threshold: 43.9 deg). The
+    stoss face is not asserted: the water shears the released grains up it (the
+    mixture's viscous coupling acts below the Shields stress too; measured 39.7 deg,
+    46.9 at 0.2 m/s; docs/sediment_model.md, limits)."""
+    lee, _, drive = _mound(0.15)
+    assert 0.3 < drive < 1.0  # a current the hold's band sees, below the threshold
+    assert MOUND_BAND[0] <= lee <= MOUND_BAND[1], lee
+
+
 def test_dry_face_steeper_than_phi_comes_to_rest_near_phi():
     """The same face in air (dp = 0.005): with no water to slow it, released material
     is stopped by the Coulomb friction of sliding (sediment/yielding.py) and held; at rest

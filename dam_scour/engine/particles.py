@@ -33,7 +33,7 @@ class Particles:
         self.n = n
         self.x = geometry.x.astype(np.float64)
         self.z = geometry.z.astype(np.float64)
-        self.vx = np.zeros(n)
+        self.vx = np.zeros(n) if geometry.vx is None else geometry.vx.astype(np.float64)
         self.vz = np.zeros(n)
         self.phase = geometry.phase.astype(np.int32)
         self.is_fluid = geometry.is_fluid.astype(np.bool_)

@@ -34,6 +34,7 @@ class Geometry:
     n_layers: int
     solids: dict  # name -> (x0, x1, z0, z1) of the solids present
     warnings: list = field(default_factory=list)
+    vx: np.ndarray | None = None  # initial horizontal velocity (fluid.*.velocity_x); None: 0
 
 
 def boundary_layers(values) -> int:
@@ -213,6 +214,7 @@ def build(values) -> Geometry:
     fluid = np.zeros_like(X, bool)
     phase_site = np.zeros(X.shape, np.int32)
     rho0_site = np.full(X.shape, values["water"]["density"])
+    vx_site = np.zeros(X.shape)
     owner = {}  # block name -> its sites, to name the blocks an overlap is between
     solid_sites = {n: _inside(X, Z, b) & keep_x for n, b in solids.items()}
     for name, b in fluids.items():
@@ -228,13 +230,14 @@ def build(values) -> Geometry:
         fluid |= sites
         phase_site[sites] = PHASES[b["phase"]]
         rho0_site[sites] = rest_density(values, b["phase"])
+        vx_site[sites] = b["velocity_x"]
     p = _hydrostatic_pressure(fluid, solid, rho0_site, abs(values["physics"]["gravity"]), dp, nl)
 
     take = fluid | solid
     present = {n: (*b["x"], *b["z"]) for n, b in solids.items()}
     return Geometry(x=X[take].copy(), z=Z[take].copy(), phase=phase_site[take].copy(),
                     is_fluid=fluid[take].copy(), pressure=p[take].copy(), n_layers=nl,
-                    solids=present, warnings=warnings)
+                    solids=present, warnings=warnings, vx=vx_site[take].copy())
 
 
 def _overlaps(where, sites, others, section, outcome, inclusions=False):

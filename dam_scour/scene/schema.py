@@ -215,7 +215,10 @@ BLOCKS = {
     "fluid": {"phase": Param("choice", "water", choices=("water", "sediment")),
               "x": Param("interval", None, optional=True),
               "z": Param("interval", None, optional=True),
-              "polygon": Param("polygon", None, optional=True)},
+              "polygon": Param("polygon", None, optional=True),
+              # m/s: the block's initial horizontal velocity (a current already
+              # flowing at t = 0); held sediment starts at rest whatever it says
+              "velocity_x": Param("float", 0.0, lo=-100.0, hi=100.0)},
     "solids": {"x": Param("interval"), "z": Param("interval"),
                "optional": Param("bool", False)},
 }

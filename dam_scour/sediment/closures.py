@@ -77,6 +77,7 @@ class SedimentClosures:
         """Before the first evaluation: a rigid bed starts at rest, held."""
         if self.rheology.rigid_unyielded:
             p.frozen[:] = p.is_fluid & (p.phase == SEDIMENT)
+            p.vx[p.frozen] = 0.0
 
     def evaluate(self, p, lap, wake=None):
         """After the pair sums: the bed columns, then holds and releases, then the

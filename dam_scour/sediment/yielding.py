@@ -8,27 +8,36 @@ when the stress driving it exceeds its strength:
     of the overburden above the particle's top, tau_c + c + tan(phi) rho' g d_top;
   * gravity on a face: the particle lies wholly above the repose surface at the
     friction angle, where the bed smoothed over sediment.surface_smoothing is steeper
-    than phi too (a face in excess).
+    than phi too (a face in excess, FACE), or where its column's packed volume rises
+    more than one particle above that surface (a face narrower than the smoothing,
+    NARROW_FACE); face_in_excess.
 A released particle moves with the Bingham-Cross viscosity and is held again only when
-it is slow (|u| < sediment.rest_speed), no face is in excess there and the flow's drive
-has fallen below sediment.hold_ratio of its strength: release and hold thresholds
-differ, so a particle at the threshold does not flicker. Holding a particle removes its
-momentum m u (at most m rest_speed); the removed momentum and energy are tallied.
+it is slow (|u| < sediment.rest_speed), on no face of either kind and the flow's drive
+has fallen below sediment.hold_ratio of its strength, or to a stress at which the
+bed-load law carries nothing: release and hold thresholds differ, so a particle at the
+threshold does not flicker. Holding a particle removes its momentum m u (at most
+m rest_speed); the removed momentum and energy are tallied.
 
 With a bed-load law (sediment.bedload, Meyer-Peter & Mueller 1948 by default), a
 released bed particle the flow drives (neither stopping nor on a face in excess) is
 slowed after each step to the mean speed at which the layer the flow shears (at least
 one particle thick) carries the law's bed-load flux for its column's stress: a whole
 released particle would otherwise carry a flux that grows with dp.
-sediment.bedload_scope = near_bed extends the limit to the grains the flow drives off a
-face in excess and to grains lifted less than sediment.bedload_layer off the packed bed
-where the bed shear stress is too weak to suspend them (lifted_bed_load).
+A face in excess is never limited: it fails by gravity, at the rate of the flow law, and
+what the flow carries off it is limited once it lies on the bed again.
+sediment.bedload_scope = near_bed extends the limit to grains lifted less than
+sediment.bedload_layer off the packed bed where the bed shear stress is too weak to
+suspend them (lifted_bed_load).
 
 A released bed particle that meets the hold's conditions but its speed is stopping: no
 flow drives it and it slides on grains or a floor the friction angle holds. It is
 decelerated by the Coulomb friction of its buoyant weight, tan(phi) cos(theta) g rho'/rho
 on a bed sloping at theta, against its velocity (sediment.stopping = coulomb), until it
-is slow enough to be held; a face in excess is not braked, it fails. The regularised
+is slow enough to be held; a face in excess is not braked, it fails. A narrow face is
+braked as a sliding grain is (the Coulomb friction lets it fall where it is steeper than
+phi), but not held: a grain in a flowing layer one or two particles thick stacks on its
+neighbour for a moment and reads as one, and unbraked it would slide without friction.
+The regularised
 viscosity alone cannot stop such a particle: below tau_y / mu0 its stress is mu0 gdot,
 less than the yield stress, and it creeps.
 
@@ -44,6 +53,9 @@ from dam_scour.sediment.bedload_laws import bedload_flux
 from dam_scour.sediment.rheology import BINGHAM_CROSS, quasi_static, shear_rate
 from dam_scour.sediment.skeleton import column_of, unsupported
 
+# face_in_excess: a face steeper than phi over the smoothing width, or only at the
+# particle's scale
+FACE, NARROW_FACE = 1, 2
 # entries of the tally array update_holds accumulates into
 RELEASES, HOLDS, REMOVED_PX, REMOVED_PZ, REMOVED_ABS, REMOVED_KE = range(6)
 # what the bed-load limit takes off driven bed grains (momentum magnitude, energy,
@@ -89,6 +101,25 @@ def lifted_bed_load(z, z_s, top, tau_b, dp, yp):
 
 
 @njit(cache=True)
+def face_in_excess(z, top, repose, slope, tan_phi, dp):
+    """Whether a bed particle is on a face steeper than the friction angle: 0 (no), FACE
+    or NARROW_FACE. It must lie wholly above its column's repose surface
+    (skeleton.repose_surface); FACE where the bed smoothed over the smoothing width
+    slopes steeper than phi too, else NARROW_FACE where the column's packed volume (top)
+    rises more than one particle above the repose surface. Each test misses what the
+    other sees: the smoothing flattens a pillar a few particles wide (its least-squares
+    slope is 0 at its crest), and a face whose particles straddle two columns splits its
+    volume between them. Neither counts a loosely stacked particle over a gentle bed (the
+    lattice's repose surface lies below it, the volume and the smoothed slope do not), nor
+    a step of one particle."""
+    if z - 0.5 * dp <= repose:
+        return 0
+    if abs(slope) > tan_phi:
+        return FACE
+    return NARROW_FACE if top - repose > dp else 0
+
+
+@njit(cache=True)
 def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx, gzz,
                  p_eff, sed_phase, x_lo, dp, top, surface, slope, repose, tau_b, yp,
                  frozen, speed_cap, tally):
@@ -117,18 +148,19 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
             continue
         depth_top = max(z_s - z[a] - 0.5 * dp, 0.0)
         ratio = drive_ratio(tau_b[c], depth_top, yp)
-        # on a face steeper than phi: wholly above the repose surface, where the bed
-        # smoothed over a fixed width is steeper than phi too (a grain one particle
-        # high on a flat floor is above the lattice's repose surface, but the floor
-        # holds it)
-        excess = z[a] - 0.5 * dp > repose[c] and abs(slope[c]) > yp.tan_phi
+        on_face = face_in_excess(z[a], top[c], repose[c], slope[c], yp.tan_phi, dp)
+        excess = on_face == FACE
         if frozen[a]:
-            if ratio > 1.0 or excess:
+            if ratio > 1.0 or on_face:
                 frozen[a] = False
                 tally[RELEASES] += 1.0
         else:
             speed2 = vx[a] * vx[a] + vz[a] * vz[a]
-            stopping = ratio < yp.hold_ratio and not excess
+            # the flow no longer drives it: its stress below hold_ratio of the strength,
+            # or a bed-load law that carries nothing at this stress (a limit of 0 would
+            # pin the grain where it is, not stop it)
+            carried = yp.bedload_coefficient <= 0.0 or bedload_speed(tau_b[c], dp, yp) > 0.0
+            stopping = (ratio < yp.hold_ratio or not carried) and not excess
             if by_speed:
                 resting = speed2 < rest2
             else:
@@ -145,14 +177,13 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
                         speed2 * (1.0 + slope[c] * slope[c]))
                     ax[a] -= brake * vx[a]
                     az[a] -= brake * vz[a]
-            elif yp.bedload_coefficient > 0.0 and not stopping and (
-                    not excess or (yp.bedload_near_bed and ratio >= yp.hold_ratio)):
+            elif yp.bedload_coefficient > 0.0 and not stopping and not excess:
                 # the sheared layer carries the bed-load flux of its stress, whatever
-                # the number of particles it spans (one, partly sheared, below dp); with
-                # near_bed also where the flow drives grains off a face in excess (the
-                # face fails by gravity, the flow carries off it what it carries off a bed)
+                # the number of particles it spans (one, partly sheared, below dp). Not
+                # on a face in excess: a limit there would pin a face under a current
+                # below the Shields stress (the law's flux, and so its speed, is 0)
                 speed_cap[a] = bedload_speed(tau_b[c], dp, yp)
-            elif stopping:
+            elif stopping and not on_face:
                 frozen[a] = True
                 tally[HOLDS] += 1.0
                 tally[REMOVED_PX] += mass[a] * vx[a]
