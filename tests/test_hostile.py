@@ -75,6 +75,9 @@ SCENE_FILES = [
      "tank.length", "out of range"),
     ("5000 digits", STUDY.replace("tank: {length: 3.0", "tank: {length: 1" + "0" * 5000),
      "SCENE", "cannot be read"),
+    ("supersonic current", STUDY.replace("column: {phase: water,",
+                                         "column: {phase: water, velocity_x: 1.0e3,"),
+     "fluid.column.velocity_x", "must be <= 100"),
 ]
 
 
@@ -97,7 +100,6 @@ OPTIONS = [
     (["--set", "tank.lenght=3"], "tank.lenght", "did you mean 'tank.length'"),
     (["--set", "apron.length=.nan"], "apron.length", "finite"),
     (["--t-end", "1e300"], "time.t_end", "must be <="),
-    (["--set", "fluid.column.velocity_x=1e3"], "fluid.column.velocity_x", "out of range"),
     (["--set", "apron.length=" + "9" * 2000], "apron.length", "characters"),
 ]
 
