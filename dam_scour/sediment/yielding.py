@@ -35,8 +35,9 @@ decelerated by the Coulomb friction of its buoyant weight, tan(phi) cos(theta) g
 on a bed sloping at theta, against its velocity (sediment.stopping = coulomb), until it
 is slow enough to be held; a face in excess is not braked, it fails. A narrow face is
 braked as a sliding grain is (the Coulomb friction lets it fall where it is steeper than
-phi), but not held: a grain in a flowing layer one or two particles thick stacks on its
-neighbour for a moment and reads as one, and unbraked it would slide without friction.
+phi), but not held by speed: a grain in a flowing layer one or two particles thick stacks
+on its neighbour for a moment and reads as one, and unbraked it would slide without
+friction. Under a granular law, whose rest is its own, a narrow face does not veto it.
 The regularised
 viscosity alone cannot stop such a particle: below tau_y / mu0 its stress is mu0 gdot,
 less than the yield stress, and it creeps.
@@ -183,7 +184,10 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
                 # on a face in excess: a limit there would pin a face under a current
                 # below the Shields stress (the law's flux, and so its speed, is 0)
                 speed_cap[a] = bedload_speed(tau_b[c], dp, yp)
-            elif stopping and not on_face:
+            elif stopping and not (on_face and by_speed):
+                # a narrow face vetoes a hold by speed; under a granular law the law's own
+                # rest decides (a flowing front that reads as a narrow face for a step
+                # would otherwise never be held: a = 3 ran out 1.5 x as far)
                 frozen[a] = True
                 tally[HOLDS] += 1.0
                 tally[REMOVED_PX] += mass[a] * vx[a]
