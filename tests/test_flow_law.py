@@ -140,8 +140,8 @@ def _collapse_under_mu_of_i(a):
 
 
 def test_a_low_dry_column_under_mu_of_i_runs_out_as_measured_collapses_do():
-    """a = 0.5, Lube et al.'s first regime (1.2 a): measured here 1.10 of it, at rest by
-    0.28 s (their 3 sqrt(H / g): 0.21 s; the band 0.5-2 times)."""
+    """a = 0.5, Lube et al.'s first regime (1.2 a): measured here 0.79 of it, at rest by
+    0.3 s (their 3 sqrt(H / g): 0.21 s; the band 0.5-2 times)."""
     t_rest = _collapse_under_mu_of_i(0.5)
     assert 0.5 < t_rest / (3.0 * math.sqrt(0.5 * 0.1 / 9.81)) < 2.0, t_rest
 
@@ -150,6 +150,6 @@ def test_a_low_dry_column_under_mu_of_i_runs_out_as_measured_collapses_do():
 @pytest.mark.parametrize("a", [2.0, 3.0])
 def test_taller_dry_columns_under_mu_of_i_run_out_as_measured_collapses_do(a):
     """The transition (a = 2) and the second regime (a = 3, 1.9 a^(2/3)): measured here
-    1.18-1.49 and 1.17 of Lube's. Their time to rest is not asserted: grains on a face
+    0.69-0.86 and 0.84 of Lube's. Their time to rest is not asserted: grains on a face
     steeper than phi are never held and creep on past 2 s (issue 50)."""
     _collapse_under_mu_of_i(a)

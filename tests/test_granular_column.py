@@ -9,8 +9,8 @@ The bands: Lube's prefactor 1.2 fits their materials, and Balmforth & Kerswell (
 Fluid Mech. 538:399) found it material-dependent, so the run-out may lie from 0.6 to 1.5
 times Lube's (without its Coulomb brake the model runs about three times as far: the
 companion test), and the time to rest from 0.5 to 2 times theirs (the model's rest is
-its hold, at rest_speed). Measured at dp = 5 mm: a = 0.5 runs out 0.92 of Lube's and
-rests in 1.0 times their time; a = 2, 1.55 of 1.2 a (1.23 of 1.9 a^(2/3)) and 1.0 times."""
+its hold, at rest_speed). Measured at dp = 5 mm: a = 0.5 runs out 0.80 of Lube's and
+rests in 1.1 times their time; a = 2, 1.14 and 1.4 times."""
 
 import math
 

@@ -399,9 +399,13 @@ def test_a_grain_above_the_repose_surface_lets_go_without_flow():
     # column's packed volume rises only 0.4 dp above it (a loosely stacked column, or a
     # one-particle step): held; the same column over a smoothed slope steeper than phi,
     # or a column 2 dp above the repose surface (a pillar), lets go
-    assert _one_grain(0.0, excess=True, top=0.084, slope=0.0)[0]
-    assert not _one_grain(0.0, excess=True, top=0.084, slope=1.0)[0]
-    assert not _one_grain(0.0, excess=True, slope=0.0)[0]
+    fine = _params(particle_scale_faces=True)  # sediment.face_rules = particle_scale
+    for rp in (_params(), fine):
+        assert _one_grain(0.0, excess=True, top=0.084, slope=0.0, rp=rp)[0]
+        assert not _one_grain(0.0, excess=True, top=0.084, slope=1.0, rp=rp)[0]
+    # a pillar: only the particle-scale rules see it
+    assert _one_grain(0.0, excess=True, slope=0.0)[0]
+    assert not _one_grain(0.0, excess=True, slope=0.0, rp=fine)[0]
 
 
 def test_a_face_is_judged_at_the_particle_scale():
@@ -458,12 +462,13 @@ def test_no_friction_brake_where_the_grain_must_move(case):
 
 @pytest.mark.parametrize("carried", [False, True])
 def test_a_grain_the_bed_load_law_carries_nothing_for_is_stopping(carried):
-    """With a bed-load law (MPM) and a drive between hold_ratio and 1 of the strength: a
+    """sediment.face_rules = particle_scale, with a bed-load law (MPM) and a drive between
+    hold_ratio and 1 of the strength: a
     surface grain under 0.7 tau_c, where the law carries nothing, is stopping (braked, no
     speed limit), not pinned by a limit of 0; a grain one dp down under 0.7 of its
     strength (tau_b 18 times tau_c), which the law carries, is limited to the law's
     speed and not braked. Implementation check."""
-    rp = _params(**MPM)
+    rp = _params(**MPM, particle_scale_faces=True)
     depth = 0.01 if carried else 0.0
     strength = rp.critical_stress + rp.tan_phi * 324.0 * 9.81 * depth
     out = _one_grain(0.7 * strength, speed=0.1, held=False, depth_top=depth, rp=rp,
@@ -517,15 +522,18 @@ def test_the_sheared_layer_at_the_bed_load_speed_carries_the_mpm_flux_at_every_d
     ("stopping", False),  # no drive: the Coulomb brake, not the bed-load limit
     ("face", False),  # scope bed: a face steeper than phi fails under gravity
     ("off", False),  # sediment.bedload = none
-    # bedload_scope = near_bed: a face in excess fails under gravity, unlimited, with or
-    # without a drive (a limit would pin it under a current below the Shields stress)
-    ("face, near_bed", False),
+    # bedload_scope = near_bed: what the flow drives off a face is bed load; a face with
+    # no drive fails under gravity, unlimited; with face_rules = particle_scale a face
+    # is never limited (a limit pins it under a current below the Shields stress)
+    ("face, near_bed", True),
+    ("face, near_bed, particle_scale", False),
     ("face, near_bed, no drive", False),
 ])
 def test_the_bed_load_limit_applies_to_driven_bed_grains_only(case, limited):
-    """sediment.bedload_scope = bed (_params): only driven bed grains are limited, and
-    under near_bed no face in excess is either (near_bed adds lifted grains, below)."""
-    rp = _params(**(NEAR_BED if "near_bed" in case else MPM))
+    """sediment.bedload_scope = bed (_params): only driven bed grains are limited;
+    near_bed adds the grains the flow drives off a face (smoothed face rules)."""
+    rp = _params(**(NEAR_BED if "near_bed" in case else MPM),
+                 particle_scale_faces="particle_scale" in case)
     dp = 0.01
     bottom = rp.critical_stress + rp.tan_phi * 324.0 * 9.81 * dp  # strength at its bottom
     tau_b = 0.0 if case in ("stopping", "face, near_bed, no drive") else \

@@ -232,14 +232,17 @@ def test_face_diagnostic_reads_the_built_slope():
 
 def _mound(current):
     """A PVC mound with vertical faces, 8 cm long and 4 cm high, on a 4 cm bed in a
-    periodic channel under 10 cm of water flowing at `current` m/s from t = 0 (a body
+    periodic channel under 10 cm of water flowing at `current` m/s from t = 0, under
+    sediment.face_rules = particle_scale (the smoothed default leaves narrow faces and
+    pins faces under a weak current: the measured figures below, "before") (a body
     force of 0.004 m/s2 keeps it going); 1 s at dp = 5 mm. Returns the steepest face of
     the bed measure over 25 mm on the lee side (downstream of the crest) and on the
     stoss side, and the largest bed shear stress over tau_c seen at any output."""
     from dam_scour.diagnostics import steepest_face
 
     raw = {"tank": {"length": 0.4, "height": 0.2, "periodic_x": True},
-           "sediment": {"material": "pvc", "unyielded": "rigid"},
+           "sediment": {"material": "pvc", "unyielded": "rigid",
+                        "face_rules": "particle_scale"},
            "fluid": {"bed": {"phase": "sediment", "x": [0.0, 0.4], "z": [0.0, 0.04]},
                      "water": {"phase": "water", "x": [0.0, 0.4], "z": [0.04, 0.14],
                                "velocity_x": current},
@@ -271,8 +274,7 @@ MOUND_BAND = tuple(math.degrees(math.atan(math.tan(math.radians(a)) + s * 0.2))
 
 def test_vertical_faces_of_a_mound_fail_to_phi_in_still_water():
     """Both 90 deg faces of the mound fail and come to stand in MOUND_BAND within 1 s
-    (measured 35.8 deg; 41.8 before narrow faces were released and the bed-load limit
-    left faces alone)."""
+    (measured 35.8 deg; 41.8 with the default face rules)."""
     lee, stoss, drive = _mound(0.0)
     assert drive < 0.01  # no current
     assert MOUND_BAND[0] <= lee <= MOUND_BAND[1] and MOUND_BAND[0] <= stoss <= MOUND_BAND[1], (

@@ -233,6 +233,7 @@ def build_model(values) -> Model:
                                    if sed["stopping"] == "coulomb"
                                    and law["flow_law"] == BINGHAM_CROSS else 0.0),
             surface_smoothing=sed["surface_smoothing"], shear_height=sed["shear_height"],
+            particle_scale_faces=sed["face_rules"] == "particle_scale",
             **shear_cover(sed),
             roughness=sed["roughness_factor"] * sed["grain_diameter"],
             drag_root=(math.sqrt(drag_coefficient(sed, ph["von_karman"]))

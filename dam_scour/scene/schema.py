@@ -127,6 +127,10 @@ SCHEMA = {
         # the bed shear stress; the bed roughness k_s in grain diameters; the critical
         # Shields number (None: Soulsby & Whitehouse 1997 from the grain size)
         "surface_smoothing": _pos(0.02, hi=0.5),
+        # which faces steeper than phi fail (sediment/yielding.py): `smoothed`, where the
+        # smoothed bed is steeper than phi; `particle_scale` also narrow faces, with no
+        # bed-load limit on a face and no zero limit on a grain the law carries nothing for
+        "face_rules": Param("choice", "smoothed", choices=("smoothed", "particle_scale")),
         "shear_height": _pos(0.02, hi=0.5),
         # the water's cover of the wall law's height range (0.5-4 shear_height above the
         # bed) over which its stress is ramped in: spray over a dry bed shears nothing

@@ -82,6 +82,8 @@ class RheologyParams(NamedTuple):
     # particle above its centre, rho' g dp / 2 (a one-particle layer has p' = 0 on the
     # smoothed surface, yet bears its weight)
     contact_pressure: float = 0.0
+    # sediment.face_rules = particle_scale (sediment/yielding.py)
+    particle_scale_faces: bool = False
 
 
 # sediment.flow_law

@@ -8,14 +8,14 @@ when the stress driving it exceeds its strength:
     of the overburden above the particle's top, tau_c + c + tan(phi) rho' g d_top;
   * gravity on a face: the particle lies wholly above the repose surface at the
     friction angle, where the bed smoothed over sediment.surface_smoothing is steeper
-    than phi too (a face in excess, FACE), or where its column's packed volume rises
-    more than one particle above that surface (a face narrower than the smoothing,
-    NARROW_FACE); face_in_excess.
+    than phi too (a face in excess, FACE), or, with sediment.face_rules =
+    particle_scale, where its column's packed volume rises more than one particle above
+    that surface (a face narrower than the smoothing, NARROW_FACE); face_in_excess.
 A released particle moves with the Bingham-Cross viscosity and is held again only when
 it is slow (|u| < sediment.rest_speed), on no face of either kind and the flow's drive
-has fallen below sediment.hold_ratio of its strength, or to a stress at which the
-bed-load law carries nothing: release and hold thresholds differ, so a particle at the
-threshold does not flicker. Holding a particle removes its momentum m u (at most
+has fallen below sediment.hold_ratio of its strength (with particle_scale also where
+the bed-load law carries nothing at its stress): release and hold thresholds differ, so
+a particle at the threshold does not flicker. Holding a particle removes its momentum m u (at most
 m rest_speed); the removed momentum and energy are tallied.
 
 With a bed-load law (sediment.bedload, Meyer-Peter & Mueller 1948 by default), a
@@ -23,11 +23,13 @@ released bed particle the flow drives (neither stopping nor on a face in excess)
 slowed after each step to the mean speed at which the layer the flow shears (at least
 one particle thick) carries the law's bed-load flux for its column's stress: a whole
 released particle would otherwise carry a flux that grows with dp.
-A face in excess is never limited: it fails by gravity, at the rate of the flow law, and
-what the flow carries off it is limited once it lies on the bed again.
-sediment.bedload_scope = near_bed extends the limit to grains lifted less than
+sediment.bedload_scope = near_bed extends the limit to the grains the flow drives off a
+face in excess (smoothed) and to grains lifted less than
 sediment.bedload_layer off the packed bed where the bed shear stress is too weak to
-suspend them (lifted_bed_load).
+suspend them (lifted_bed_load). With particle_scale a face in excess is never limited:
+it fails by gravity, at the rate of the flow law, and what the flow carries off it is
+limited once it lies on the bed again; and a grain under a stress at which the law
+carries nothing is stopping, where a limit of 0 would pin it.
 
 A released bed particle that meets the hold's conditions but its speed is stopping: no
 flow drives it and it slides on grains or a floor the friction angle holds. It is
@@ -102,7 +104,7 @@ def lifted_bed_load(z, z_s, top, tau_b, dp, yp):
 
 
 @njit(cache=True)
-def face_in_excess(z, top, repose, slope, tan_phi, dp):
+def face_in_excess(z, top, repose, slope, tan_phi, dp, narrow=True):
     """Whether a bed particle is on a face steeper than the friction angle: 0 (no), FACE
     or NARROW_FACE. It must lie wholly above its column's repose surface
     (skeleton.repose_surface); FACE where the bed smoothed over the smoothing width
@@ -117,7 +119,7 @@ def face_in_excess(z, top, repose, slope, tan_phi, dp):
         return 0
     if abs(slope) > tan_phi:
         return FACE
-    return NARROW_FACE if top - repose > dp else 0
+    return NARROW_FACE if narrow and top - repose > dp else 0
 
 
 @njit(cache=True)
@@ -149,7 +151,8 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
             continue
         depth_top = max(z_s - z[a] - 0.5 * dp, 0.0)
         ratio = drive_ratio(tau_b[c], depth_top, yp)
-        on_face = face_in_excess(z[a], top[c], repose[c], slope[c], yp.tan_phi, dp)
+        fine = yp.particle_scale_faces
+        on_face = face_in_excess(z[a], top[c], repose[c], slope[c], yp.tan_phi, dp, fine)
         excess = on_face == FACE
         if frozen[a]:
             if ratio > 1.0 or on_face:
@@ -160,7 +163,8 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
             # the flow no longer drives it: its stress below hold_ratio of the strength,
             # or a bed-load law that carries nothing at this stress (a limit of 0 would
             # pin the grain where it is, not stop it)
-            carried = yp.bedload_coefficient <= 0.0 or bedload_speed(tau_b[c], dp, yp) > 0.0
+            carried = not fine or yp.bedload_coefficient <= 0.0 or \
+                bedload_speed(tau_b[c], dp, yp) > 0.0
             stopping = (ratio < yp.hold_ratio or not carried) and not excess
             if by_speed:
                 resting = speed2 < rest2
@@ -178,11 +182,13 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
                         speed2 * (1.0 + slope[c] * slope[c]))
                     ax[a] -= brake * vx[a]
                     az[a] -= brake * vz[a]
-            elif yp.bedload_coefficient > 0.0 and not stopping and not excess:
+            elif yp.bedload_coefficient > 0.0 and not stopping and (
+                    not excess or (not fine and yp.bedload_near_bed
+                                   and ratio >= yp.hold_ratio)):
                 # the sheared layer carries the bed-load flux of its stress, whatever
-                # the number of particles it spans (one, partly sheared, below dp). Not
-                # on a face in excess: a limit there would pin a face under a current
-                # below the Shields stress (the law's flux, and so its speed, is 0)
+                # the number of particles it spans (one, partly sheared, below dp). With
+                # particle_scale not on a face in excess: a limit there pins a face under
+                # a current below the Shields stress (the law's flux, and its speed, is 0)
                 speed_cap[a] = bedload_speed(tau_b[c], dp, yp)
             elif stopping and not (on_face and by_speed):
                 # a narrow face vetoes a hold by speed; under a granular law the law's own
