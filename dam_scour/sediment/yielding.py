@@ -15,8 +15,8 @@ A released particle moves with the Bingham-Cross viscosity and is held again onl
 it is slow (|u| < sediment.rest_speed), on no face of either kind and the flow's drive
 has fallen below sediment.hold_ratio of its strength (with particle_scale also where
 the bed-load law carries nothing at its stress): release and hold thresholds differ, so
-a particle at the threshold does not flicker. Holding a particle removes its momentum m u (at most
-m rest_speed); the removed momentum and energy are tallied.
+a particle at the threshold does not flicker. Holding a particle removes its momentum
+m u (at most m rest_speed); the removed momentum and energy are tallied.
 
 With a bed-load law (sediment.bedload, Meyer-Peter & Mueller 1948 by default), a
 released bed particle the flow drives (neither stopping nor on a face in excess) is
@@ -40,9 +40,8 @@ braked as a sliding grain is (the Coulomb friction lets it fall where it is stee
 phi), but not held by speed: a grain in a flowing layer one or two particles thick stacks
 on its neighbour for a moment and reads as one, and unbraked it would slide without
 friction. Under a granular law, whose rest is its own, a narrow face does not veto it.
-The regularised
-viscosity alone cannot stop such a particle: below tau_y / mu0 its stress is mu0 gdot,
-less than the yield stress, and it creeps.
+The regularised viscosity alone cannot stop such a particle: below tau_y / mu0 its
+stress is mu0 gdot, less than the yield stress, and it creeps.
 
 Only bed is held: a particle below bed_fraction, or one with no skeleton under it
 (skeleton.unsupported: a clump carried in mid-water), is released and never held.
@@ -134,6 +133,8 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
     ncol = surface.shape[0]
     rest2 = yp.rest_speed * yp.rest_speed
     by_speed = yp.flow_law == BINGHAM_CROSS
+    fine = yp.particle_scale_faces
+    limited = yp.bedload_coefficient > 0.0
     for a in range(x.shape[0]):
         speed_cap[a] = math.inf
         if not (is_fluid[a] and phase[a] == sed_phase):
@@ -151,7 +152,6 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
             continue
         depth_top = max(z_s - z[a] - 0.5 * dp, 0.0)
         ratio = drive_ratio(tau_b[c], depth_top, yp)
-        fine = yp.particle_scale_faces
         on_face = face_in_excess(z[a], top[c], repose[c], slope[c], yp.tan_phi, dp, fine)
         excess = on_face == FACE
         if frozen[a]:
@@ -163,8 +163,8 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
             # the flow no longer drives it: its stress below hold_ratio of the strength,
             # or a bed-load law that carries nothing at this stress (a limit of 0 would
             # pin the grain where it is, not stop it)
-            carried = not fine or yp.bedload_coefficient <= 0.0 or \
-                bedload_speed(tau_b[c], dp, yp) > 0.0
+            law_speed = bedload_speed(tau_b[c], dp, yp) if limited else math.inf
+            carried = not fine or law_speed > 0.0
             stopping = (ratio < yp.hold_ratio or not carried) and not excess
             if by_speed:
                 resting = speed2 < rest2
@@ -182,14 +182,14 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
                         speed2 * (1.0 + slope[c] * slope[c]))
                     ax[a] -= brake * vx[a]
                     az[a] -= brake * vz[a]
-            elif yp.bedload_coefficient > 0.0 and not stopping and (
+            elif limited and not stopping and (
                     not excess or (not fine and yp.bedload_near_bed
                                    and ratio >= yp.hold_ratio)):
                 # the sheared layer carries the bed-load flux of its stress, whatever
                 # the number of particles it spans (one, partly sheared, below dp). With
                 # particle_scale not on a face in excess: a limit there pins a face under
                 # a current below the Shields stress (the law's flux, and its speed, is 0)
-                speed_cap[a] = bedload_speed(tau_b[c], dp, yp)
+                speed_cap[a] = law_speed
             elif stopping and not (on_face and by_speed):
                 # a narrow face vetoes a hold by speed; under a granular law the law's own
                 # rest decides (a flowing front that reads as a narrow face for a step
