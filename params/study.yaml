@@ -119,7 +119,8 @@ closures:
     released_mu0_half: [sediment.released_mu0_factor=25]
     released_mu0_twice: [sediment.released_mu0_factor=100]
 # Speed against accuracy (snakemake --cores 2 convergence): a resolution ladder of two
-# cases, and the time-step (CFL) and sound-speed (coefsound) knobs at one dp. dp must
+# cases, and the time-step (CFL), sound-speed (coefsound) and smoothing-length (coefh)
+# knobs at one dp. dp must
 # keep the geometry on the lattice (0.1 m bed, 25 mm barrier: dp = 25 mm / k); levels
 # with a barrier under two particles are skipped. The GCI is taken over the three
 # finest levels, 12.5 / 8.33 / 5 mm (ratios 1.5 and 1.67): it divides their difference
@@ -149,7 +150,8 @@ convergence:
     dp_um: 12500
     cfl: [0.1, 0.2, 0.3, 0.4, 0.5]
     coefsound: [10, 20, 40]
+    coefh: [0.85, 0.92, 1.0]
     # the scene's setting, which each knob varies around; every setting runs K
     # (convergence.realizations) realizations and is judged against the most
     # conservative one (results/knobs_summary.csv)
-    base: {cfl: 0.4, coefsound: 20}
+    base: {cfl: 0.4, coefsound: 20, coefh: 1.0}

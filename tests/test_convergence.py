@@ -354,15 +354,17 @@ def test_budget_table_combines_the_two_errors():
     assert finest.discretisation == pytest.approx(gci.uncertainty[0])
 
 
-def _knob_runs(values, knob, other_value, rng, n=6, sd=0.002):
+def _knob_runs(values, knob, base, rng, n=6, sd=0.002):
+    """n runs of each (value, mean S) of one knob, the other knobs at `base`."""
     rows = []
     for value, mean in values:
+        setting = {**base, knob: value}
         for _ in range(n):
-            cfl, cs = (value, other_value) if knob == "cfl" else (other_value, value)
-            rows.append({"cfl": cfl, "coefsound": cs, "status": "ok",
+            rows.append({**setting, "status": "ok",
                          "max_scour_depth": mean + sd * rng.standard_normal(),
-                         "steps": 100 / cfl, "wall_time_s": 10 / cfl,
-                         "max_density_error_water": 0.01 * cs / 20})
+                         "steps": 100 / setting["cfl"],
+                         "wall_time_s": 10 / setting["cfl"] * setting.get("coefh", 1.0) ** 2,
+                         "max_density_error_water": 0.01 * setting["coefsound"] / 20})
     return rows
 
 
@@ -372,11 +374,12 @@ def test_knob_summary_judges_each_setting_against_the_most_conservative():
     is not either; an unstable run is counted and left out of the statistics."""
     import pandas as pd
     rng = np.random.default_rng(3)
-    rows = _knob_runs([(0.1, 0.050), (0.2, 0.0502), (0.3, 0.070)], "cfl", 20, rng)
-    rows += _knob_runs([(10, 0.050), (40, 0.030)], "coefsound", 0.3, rng)
+    base = {"cfl": 0.3, "coefsound": 20}
+    rows = _knob_runs([(0.1, 0.050), (0.2, 0.0502), (0.3, 0.070)], "cfl", base, rng)
+    rows += _knob_runs([(10, 0.050), (40, 0.030)], "coefsound", base, rng)
     rows.append({"cfl": 0.2, "coefsound": 20, "status": "unstable", "max_scour_depth": 9.0,
                  "steps": 1, "wall_time_s": 1.0, "max_density_error_water": 0.5})
-    table = knob_summary(pd.DataFrame(rows), {"cfl": 0.3, "coefsound": 20})
+    table = knob_summary(pd.DataFrame(rows), base)
     cfl = table[table.knob == "cfl"].set_index("value")
     assert list(cfl.verdict) == ["reference", "not resolved", "resolved"]
     assert cfl.loc[0.2, "runs"] == 7 and cfl.loc[0.2, "unstable"] == 1
@@ -392,8 +395,28 @@ def test_knob_summary_judges_each_setting_against_the_most_conservative():
     assert cs.loc[10, "verdict"] == "resolved"
     # a difference of two such means: standard error 1.2 mm, 3 mm is 2.6 of it
     assert cs.loc[10, "difference_from_reference"] == pytest.approx(0.02, abs=0.003)
-    wide = knob_summary(pd.DataFrame(rows), {"cfl": 0.3, "coefsound": 20}, margin=0.05)
+    wide = knob_summary(pd.DataFrame(rows), base, margin=0.05)
     assert set(wide.verdict) == {"reference", "not resolved"}
+
+
+def test_knob_summary_takes_the_smoothing_length_against_its_largest_value():
+    """A third knob, coefh: its reference is the largest h (the smoothest kernel), its
+    rows are the runs with the other two knobs at base, and a run of another CFL at
+    the base coefh does not enter them. The speed-up is the wall times' ratio (here
+    coefh^2, as the pairs a particle sums)."""
+    import pandas as pd
+    rng = np.random.default_rng(5)
+    base = {"cfl": 0.3, "coefsound": 20, "coefh": 1.0}
+    rows = _knob_runs([(0.85, 0.050), (1.0, 0.0501)], "coefh", base, rng)
+    rows += _knob_runs([(0.2, 0.080)], "cfl", base, rng)
+    table = knob_summary(pd.DataFrame(rows), base)
+    h = table[table.knob == "coefh"].set_index("value")
+    assert list(h.index) == [0.85, 1.0] and h.loc[1.0, "verdict"] == "reference"
+    assert h.loc[0.85, "verdict"] == "not resolved" and np.all(h.runs == 6)
+    assert h.loc[0.85, "speedup_over_reference"] == pytest.approx(1.0 / 0.85 ** 2)
+    assert h.loc[0.85, "cfl"] == 0.3 and h.loc[0.85, "coefsound"] == 20
+    cfl = table[table.knob == "cfl"].set_index("value")
+    assert cfl.loc[0.2, "verdict"] == "reference" and cfl.loc[0.3, "verdict"] == "resolved"
 
 
 def test_welch_interval_of_four_equal_samples_has_their_pooled_degrees_of_freedom():

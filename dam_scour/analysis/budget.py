@@ -63,22 +63,28 @@ def budget_table(summary, gci, z=1.96):
     return pd.DataFrame(rows)
 
 
-def knob_summary(runs, base, confidence=0.95, margin=0.0):
-    """The time-step and sound-speed knobs judged as ensembles: for each knob (cfl,
-    coefsound) and value, with the other knob at its base setting (base[other]: the
-    scene's), the number of runs and of unstable ones, the mean and spread of the maximum
-    scour depth, its difference from the knob's most conservative value (the smallest
-    CFL, the largest sound speed) with the Welch interval, whether that difference is
-    resolved (the interval excludes zero and the difference exceeds `margin`), the
-    water's largest and 99.9th-percentile density errors, and the cost (steps, wall
-    time, the speed-up over the conservative value).
+# each knob and its most conservative value: the smallest time step, the stiffest water,
+# the smoothest kernel
+KNOB_REFERENCE = {"cfl": min, "coefsound": max, "coefh": max}
 
-    `runs`: one row per run with cfl, coefsound, status, max_scour_depth, steps,
-    wall_time_s, max_density_error_water (the knob study's summary.json)."""
+
+def knob_summary(runs, base, confidence=0.95, margin=0.0):
+    """The speed-accuracy knobs judged as ensembles: for each knob of `base` (cfl,
+    coefsound, coefh) and value, with the other knobs at their base setting (base: the
+    scene's), the number of runs and of unstable ones, the mean and spread of the maximum
+    scour depth, its difference from the knob's most conservative value
+    (KNOB_REFERENCE) with the Welch interval, whether that difference is resolved (the
+    interval excludes zero and the difference exceeds `margin`), the water's largest and
+    99.9th-percentile density errors, and the cost (steps, wall time, the speed-up over
+    the conservative value).
+
+    `runs`: one row per run with a column per knob of `base`, status, max_scour_depth,
+    steps, wall_time_s, max_density_error_water (the knob study's summary.json)."""
     rows = []
-    for knob, other, conservative in (("cfl", "coefsound", min), ("coefsound", "cfl", max)):
-        same = runs[np.isclose(runs[other], base[other])]
-        reference = conservative(same[knob].unique())
+    for knob in base:
+        others = [k for k in base if k != knob]
+        same = runs[np.logical_and.reduce([np.isclose(runs[k], base[k]) for k in others])]
+        reference = KNOB_REFERENCE[knob](same[knob].unique())
         ok = same[same.status == "ok"]
         ref = ok[np.isclose(ok[knob], reference)]
         for value, group in same.groupby(knob):
@@ -94,7 +100,8 @@ def knob_summary(runs, base, confidence=0.95, margin=0.0):
                 verdict = ("resolved" if (lo > 0.0 or hi < 0.0) and abs(d) > margin
                            else "not resolved")
             rows.append({
-                "knob": knob, "value": value, other: base[other], "runs": len(group),
+                "knob": knob, "value": value, **{k: base[k] for k in others},
+                "runs": len(group),
                 "unstable": int((group.status != "ok").sum()),
                 "max_scour_depth_mean": s.mean() if s.size else np.nan,
                 "max_scour_depth_std": s.std(ddof=1) if s.size > 1 else np.nan,

@@ -1,5 +1,6 @@
 """docs/validation.md: the validation records of runs too long for the test suite (the
-resolution ladder, the paper resolution, the time-step knob, the flume runs), rendered
+resolution ladder, the paper resolution, the time-step and smoothing-length knobs, the
+flume runs), rendered
 from the CSV files of docs/validation/ with the verdicts this package computes from
 them, and the onset of motion against the packaged incipient-motion observations
 (analysis/onset.py). The page is
@@ -18,7 +19,8 @@ from dam_scour.analysis.verdicts import ladder_steps
 from dam_scour.case import Case, case_label
 
 MM = 1000.0
-RECORDS = ("ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv", "flume_runs.csv")
+RECORDS = ("ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv", "knobs_coefh.csv",
+           "flume_runs.csv")
 
 
 def _mm(v, digits=1):
@@ -78,20 +80,41 @@ def paper_section(paper):
     return lines + [""]
 
 
+KNOB_TITLES = {"cfl": ("The time-step knob", "CFL"),
+               "coefh": ("The smoothing-length knob", "coefh")}
+
+
 def knob_section(knobs):
-    lines = ["## The time-step knob", "",
+    """One knob's record (knobs_<knob>.csv) as a section of the page."""
+    title, label = KNOB_TITLES[knobs.knob.iloc[0]]
+    lines = [f"## {title}", "",
              f"Case {knobs.case.iloc[0]} at dp = {knobs.dp.iloc[0] * MM:g} mm, K = "
              f"{int(knobs.realizations.iloc[0])} a setting, model "
              f"`{knobs.model.iloc[0]}`, code {_codes(knobs)}: mean S, its difference from "
              "the most conservative setting with the Welch 95 % interval, and the speed "
              "against it.", "",
-             "| CFL | S (mm) | difference (mm) | speed |", "|---|---|---|---|"]
+             f"| {label} | S (mm) | difference (mm) | speed |", "|---|---|---|---|"]
     for r in knobs.itertuples():
         diff = ("reference" if pd.isna(r.ci_low) else
                 f"{_mm(r.difference)} ({_mm(r.ci_low)} to {_mm(r.ci_high)})")
         lines.append(f"| {r.value:g} | {_mm(r.max_scour_depth)} | {diff} "
                      f"| {r.speed_ratio:g} x |")
     return lines + [""]
+
+
+def knob_record(summary, knob, case, dp, realizations, code, model) -> pd.DataFrame:
+    """The validation record of one knob (docs/validation/knobs_<knob>.csv) from the
+    knob study's results/knobs_summary.csv: each value's mean S, its difference from
+    the reference with the interval, and its speed against it (three digits)."""
+    rows = summary[summary.knob == knob].sort_values("value")
+    return pd.DataFrame({
+        "knob": knob, "value": rows.value, "case": case, "dp": dp,
+        "realizations": realizations, "max_scour_depth": rows.max_scour_depth_mean.round(4),
+        "difference": rows.difference_from_reference.round(4),
+        "ci_low": rows.difference_ci_low.where(rows.verdict != "reference").round(4),
+        "ci_high": rows.difference_ci_high.where(rows.verdict != "reference").round(4),
+        "speed_ratio": rows.speedup_over_reference.map(lambda v: float(f"{v:.3g}")),
+        "code": code, "model": model})
 
 
 def validation_page(folder) -> str:
@@ -104,6 +127,7 @@ def validation_page(folder) -> str:
     lines += ladder_section(pd.read_csv(folder / "ladder_levels.csv"))
     lines += paper_section(pd.read_csv(folder / "paper_run.csv"))
     lines += knob_section(pd.read_csv(folder / "knobs_cfl.csv"))
+    lines += knob_section(pd.read_csv(folder / "knobs_coefh.csv"))
     lines += onset_section(materials_of_scenes())
     lines += flume_section(pd.read_csv(folder / "flume_runs.csv"))
     return "\n".join(lines).rstrip() + "\n"

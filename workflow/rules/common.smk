@@ -77,7 +77,8 @@ try:
 except importlib.metadata.PackageNotFoundError:
     pass
 # the validation records that docs/validation.md is rendered from (rule validation_page)
-VALIDATION_RECORDS = ["ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv", "flume_runs.csv"]
+VALIDATION_RECORDS = [
+    "ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv", "knobs_coefh.csv", "flume_runs.csv"]
 case_name = CASE.case_name
 case_lengths_mm = CASE.case_lengths_mm
 
@@ -174,6 +175,7 @@ wildcard_constraints:
     dp_um=r"\d+",
     cfl=r"\d+",
     cs=r"\d+",
+    coefh=r"\d+",
     n=r"\d+",
 
 
@@ -281,23 +283,33 @@ def ladder_runs():
 
 
 def knob_runs():
-    """(case, dp_um, cfl x 100, coefsound, realization) of the knob study: each knob's
-    values with the other knob at its base setting (the scene's), K realizations each."""
+    """(case, dp_um, cfl x 100, coefsound, coefh x 100, realization) of the knob study:
+    each knob's values with the other knobs at their base setting (the scene's), K
+    realizations each. The smoothing-length knob is optional (base: coefh 1)."""
     k = config["convergence"]["knobs"]
     case = case_name(*k["case"])
-    base_cfl, base_cs = int(round(k["base"]["cfl"] * 100)), int(k["base"]["coefsound"])
-    settings = [(int(round(c * 100)), base_cs) for c in k["cfl"]]
-    settings += [(base_cfl, int(s)) for s in k["coefsound"]]
+    base = knob_base(k)
+    cfl, cs, h = int(round(base["cfl"] * 100)), int(base["coefsound"]), int(round(base["coefh"] * 100))
+    settings = [(int(round(c * 100)), cs, h) for c in k["cfl"]]
+    settings += [(cfl, int(s), h) for s in k["coefsound"]]
+    settings += [(cfl, cs, int(round(c * 100))) for c in k.get("coefh", [])]
     settings = list(dict.fromkeys(settings))  # the base setting once
-    return [(case, k["dp_um"], c, s, r) for c, s in settings
+    return [(case, k["dp_um"], c, s, hh, r) for c, s, hh in settings
             for r in range(config["convergence"]["realizations"])]
+
+
+def knob_base(knobs):
+    """The knob study's base setting, the smoothing length's included (coefh 1 unless set)."""
+    return {"coefh": 1.0, **knobs["base"]}
 
 
 def knob_sets(wildcards):
     """--set arguments of one knob run: its case, knobs and realization's seed."""
-    name = f"{wildcards.case}_dp{wildcards.dp_um}_cfl{wildcards.cfl}_cs{wildcards.cs}"
+    name = (f"{wildcards.case}_dp{wildcards.dp_um}_cfl{wildcards.cfl}_cs{wildcards.cs}"
+            f"_h{wildcards.coefh}")
     return case_sets(wildcards) + [
         f"physics.cfl={int(wildcards.cfl) / 100}", f"physics.coefsound={wildcards.cs}",
+        f"physics.coefh={int(wildcards.coefh) / 100}",
         f"realization.seed={realization_seed(name, wildcards.realization)}"]
 
 

@@ -28,12 +28,12 @@ rule ladder_run:
 
 
 rule knob_run:
-    """One realization of one setting of the time-step safety factor (CFL x 100) and the
-    sound-speed factor."""
+    """One realization of one setting of the time-step safety factor (CFL x 100), the
+    sound-speed factor and the smoothing-length factor (coefh x 100)."""
     input:
         **SCENE_INPUTS,
     output:
-        "results/convergence/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}/r{realization}/summary.json",
+        "results/convergence/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}_h{coefh}/r{realization}/summary.json",
     params:
         scene=config["scene"],
         dp=lambda w: CASE.dp_of_um(w.dp_um),
@@ -47,9 +47,9 @@ rule knob_run:
     conda:
         "../envs/sph.yaml"
     log:
-        "results/logs/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}_r{realization}.log",
+        "results/logs/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}_h{coefh}_r{realization}.log",
     benchmark:
-        "results/benchmarks/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}_r{realization}.tsv"
+        "results/benchmarks/knobs/{case}_dp{dp_um}_cfl{cfl}_cs{cs}_h{coefh}_r{realization}.tsv"
     script:
         "../scripts/knob.py"
 
@@ -89,14 +89,14 @@ rule knob_tables:
     """The knob study's tables: one row per run, and per setting its ensemble against
     the knob's most conservative setting (the difference resolved or not) and its cost."""
     input:
-        [f"results/convergence/knobs/{c}_dp{d}_cfl{f}_cs{s}/r{r}/summary.json"
-         for c, d, f, s, r in knob_runs()],
+        [f"results/convergence/knobs/{c}_dp{d}_cfl{f}_cs{s}_h{h}/r{r}/summary.json"
+         for c, d, f, s, h, r in knob_runs()],
     output:
         runs="results/knobs.csv",
         summary="results/knobs_summary.csv",
     params:
         knobs=knob_runs(),
-        base=config["convergence"]["knobs"]["base"],
+        base=knob_base(config["convergence"]["knobs"]),
         confidence=config["confidence"],
         margin=config["equivalence_margin"],
     conda:
@@ -110,7 +110,8 @@ rule knob_tables:
 
 
 rule knobs:
-    """Target: snakemake --cores 2 knobs (the time-step and sound-speed knobs only)"""
+    """Target: snakemake --cores 2 knobs (the time-step, sound-speed and smoothing-length
+    knobs only)"""
     input:
         rules.knob_tables.output,
 

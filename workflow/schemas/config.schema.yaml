@@ -280,7 +280,7 @@ properties:
     additionalProperties: false
   convergence:
     type: object
-    description: "snakemake convergence: the resolution ladder and the time-step and sound-speed knobs"
+    description: "snakemake convergence: the resolution ladder and the time-step, sound-speed and smoothing-length knobs"
     properties:
       cases:
         type: array
@@ -309,7 +309,7 @@ properties:
         description: reach downstream of the apron end over which bed profiles are compared (m)
       knobs:
         type: object
-        description: the time-step (CFL) and sound-speed knobs at one case and dp
+        description: the time-step (CFL), sound-speed and smoothing-length knobs at one case and dp
         properties:
           case:
             type: array
@@ -329,6 +329,10 @@ properties:
             type: array
             items: {type: number, exclusiveMinimum: 0}
             description: the sound-speed factors tried (c0 = coefsound sqrt(g H0))
+          coefh:
+            type: array
+            items: {type: number, minimum: 0.75, maximum: 2.0}
+            description: the smoothing-length factors tried (h = coefh sqrt(2) dp); optional
           base:
             type: object
             description: the setting each knob varies around (the scene's)
@@ -342,6 +346,11 @@ properties:
                 type: number
                 exclusiveMinimum: 0
                 description: the base sound-speed factor
+              coefh:
+                type: number
+                minimum: 0.75
+                maximum: 2.0
+                description: the base smoothing-length factor (1 unless set)
             required: [cfl, coefsound]
             additionalProperties: false
         required: [case, dp_um, cfl, coefsound, base]

@@ -24,6 +24,7 @@ except StabilityError as exc:
 sim, scene, series = run.sim, run.scene, run.recorder.series
 summary = {
     "cfl": scene.get("physics.cfl"), "coefsound": scene.get("physics.coefsound"),
+    "coefh": scene.get("physics.coefh"),
     "seed": scene.get("realization.seed"),
     "dp": sim.model.dp, "status": status, "reason": reason, "t_reached": sim.t,
     "steps": sim.steps, "wall_time_s": sim.wall_time_s, "max_mach": sim.max_mach,

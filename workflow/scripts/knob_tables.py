@@ -11,7 +11,7 @@ from dam_scour.run import configure_job
 sm = snakemake  # noqa: F821
 configure_job(sm.log[0])
 rows = []
-for (case, _, _, _, realization), path in zip(sm.params.knobs, sm.input, strict=True):
+for (case, *_, realization), path in zip(sm.params.knobs, sm.input, strict=True):
     with open(path) as f:
         rows.append({"case": case, "realization": realization, **json.load(f)})
 runs = pd.DataFrame(rows)
