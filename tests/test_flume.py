@@ -16,15 +16,20 @@ import yaml
 from conftest import ROOT
 
 from dam_scour.analysis.flume import (
+    STEADY_SHARE,
+    VelocityProfile,
     bands,
     flume_runs,
     geometric_summary,
+    laminar_viscosity,
     reference_velocity,
     run_flume,
+    settle_time,
     steady_window,
+    turbulent_mean_viscosity,
 )
 
-KNOWN_GAP = pytest.mark.xfail(strict=True, reason=(
+KNOWN_GAP = pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "the default closures fail the flume check (issue 49 item 2: one rough-wall "
     "function for the water's friction and the bed's stress)"))
 
@@ -75,27 +80,77 @@ def test_steady_window_tells_a_rising_flow_from_a_level_one():
     assert not steady and "24 % above" in why
 
 
+def test_the_resistance_viscosities_are_those_of_their_profiles():
+    """The two viscosities of the resistance table against their profiles integrated
+    numerically (an independent reading of the same definitions): the laminar film
+    u(z) = g S (h z - z^2 / 2) / nu, whose depth mean gives nu back, and the parabolic
+    eddy viscosity kappa u* z (1 - z / h), whose depth mean is kappa u* h / 6. Both to
+    the quadrature's error (1e-6 with 20 001 points)."""
+    from scipy.integrate import trapezoid
+    g, S, h, nu, kappa = 9.81, 0.00638, 0.05, 1.8e-4, 0.41
+    z = np.linspace(0.0, h, 20001)
+    u = g * S * (h * z - 0.5 * z * z) / nu
+    assert laminar_viscosity(trapezoid(u, z) / h, h, S) == pytest.approx(nu, rel=1e-6)
+    u_star = np.sqrt(g * h * S)
+    nu_t = kappa * u_star * z * (1.0 - z / h)
+    assert turbulent_mean_viscosity(h, S, kappa) == pytest.approx(trapezoid(nu_t, z) / h,
+                                                                  rel=1e-6)
+
+
 @pytest.fixture(scope="module")
 def light_run():
     """Run 1083 (light grain, h = 0.051 m, S = 0.00638, theta = 0.228), the default
     closures at dp 5 mm, to its settle time (29 s): level from about 8 s in the model.
     One thread, as the workflow's flume runs: the same realization as the record (the
     model's U swings by +-5-10 % about its level, so another realization may end a
-    swing in the window)."""
+    swing in the window). Returns (score, series, the velocity profile of the window)."""
     import numba
+    row = flume_runs().loc[1083]
+    profile = VelocityProfile(start=settle_time(row) * (1.0 - STEADY_SHARE))
     threads = numba.get_num_threads()
     numba.set_num_threads(1)
     try:
-        return run_flume(1083, dp=0.005)
+        score, series = run_flume(1083, dp=0.005, profile=profile)
     finally:
         numba.set_num_threads(threads)
+    return score, series, profile.table(row.slope)
 
 
 def test_the_light_run_reaches_steady_uniform_flow(light_run):
-    score, series = light_run
+    score, series, _ = light_run
     assert score["steady"], score["why"]
     # the water neither leaks nor piles up: its depth is the depth it started at
     assert np.ptp(series.depth) < 1e-3 * series.depth.iloc[0]
+
+
+def test_the_light_run_shears_at_every_depth(light_run):
+    """In a steady channel flow the shear stress rho g S (z_s - z) is positive at every
+    depth below the surface, so u grows with height from the bed to the surface: in
+    every layer filled with water (90 % of the fullest), between the bed and the
+    surface layer. The layers' mean u, weighted by particle count, is also the
+    series' volume-weighted U to within 5 % (the water's density varies by under 1 %;
+    the difference is the partly filled layers at the bed and the surface)."""
+    score, _, profile = light_run
+    full = profile[profile.water_share > 0.9]
+    assert len(full) >= 6  # the 51 mm of water: ten layers of 5 mm
+    assert np.all(np.diff(full.u) > 0.0), full.u.round(3).tolist()
+    mean = np.sum(profile.u * profile.water_share) / profile.water_share.sum()
+    assert mean == pytest.approx(score["velocity"], rel=0.05)
+
+
+@KNOWN_GAP
+def test_the_light_run_has_a_log_layer_at_the_bed(light_run):
+    """A turbulent channel's eddy viscosity kappa u* z (1 - z / h) grows from the bed,
+    where the log law gives most of the velocity: over the lowest tenth of the depth
+    (the lowest layer of water, 5 mm of 51) its mean is 0.047 kappa u* h, 0.19 of its
+    value at mid-depth (0.25 kappa u* h); under half, allowing for the layers' width.
+    The model's effective viscosity is instead about one value from the bed up
+    (docs/closures.md, "Admission by measurement")."""
+    _, _, profile = light_run
+    water = profile[profile.water_share > 0.5].reset_index(drop=True)
+    near_bed = water.effective_viscosity.iloc[0]
+    mid_depth = water.effective_viscosity.iloc[len(water) // 2]
+    assert near_bed < 0.5 * mid_depth
 
 
 @KNOWN_GAP

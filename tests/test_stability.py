@@ -74,6 +74,7 @@ def test_tallest_barrier_at_fine_resolution():
 @pytest.mark.parametrize("overrides, dp", [
     (["physics.cfl=0.5", "barrier.height=0.1"], 0.02),  # the largest CFL accepted
     (["physics.coefsound=10", "barrier.height=0.1"], 0.02),  # the softest sound speed
+    (["physics.coefh=0.75", "barrier.height=0.1"], 0.02),  # the narrowest kernel
     (["barrier.height=0.025"], 0.0125),  # the barrier only two particles tall
 ])
 def test_knobs_at_their_limits(overrides, dp):

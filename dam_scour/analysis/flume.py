@@ -201,18 +201,64 @@ def score(row, series, rho_w, porosity, g=9.81) -> dict:
     return {k: (v if isinstance(v, (bool, int, str)) else float(v)) for k, v in out.items()}
 
 
-def run_flume(run_id, dp=None, t_end=None, overrides=(), progress=False):
-    """Run one flume run of the compilation; returns (its score, its series)."""
+def run_flume(run_id, dp=None, t_end=None, overrides=(), progress=False, profile=None):
+    """Run one flume run of the compilation; returns (its score, its series). With a
+    VelocityProfile as `profile`, it also samples the water's velocity profile."""
     from dam_scour.run import start
 
     row = flume_runs().loc[run_id]
     run = start(SCENE, run_settings(row, t_end) + list(overrides), dp=dp)
     probe = FlumeProbe(run.sim)
     values = run.sim.values
+
+    def sample(sim):
+        probe.sample(sim)
+        if profile is not None:
+            profile.sample(sim)
+
     run.sim.run(values["time"]["t_end"], values["time"]["output_interval"],
-                on_output=probe.sample, progress=progress)
+                on_output=sample, progress=progress)
     series = probe.series()
     return scored(row, series, run.scene), series
+
+
+class VelocityProfile:
+    """The water's mean horizontal velocity in layers one dp thick, summed over the
+    outputs from `start` (s), and the effective viscosity the steady uniform flow then
+    implies in each: nu = g S (z_s - z) / (du/dz), the stress rho g S (z_s - z) a layer
+    carries over the shear it has (z_s the free surface). A laminar flow of one viscosity
+    has the same nu in every layer; a turbulent one little near the bed."""
+
+    def __init__(self, start):
+        self.start = start
+        self.u = None
+
+    def sample(self, sim):
+        if sim.t < self.start - 1e-9:
+            return
+        p, dp = sim.p, sim.model.dp
+        water = p.is_fluid & (p.phase == WATER)
+        layer = np.floor(p.z[water] / dp).astype(int)
+        n = int(np.ceil(sim.values["tank"]["height"] / dp)) + 1
+        if self.u is None:
+            self.u, self.count, self.dp = np.zeros(n), np.zeros(n), dp
+        self.u += np.bincount(layer, p.vx[water], minlength=n)[:n]
+        self.count += np.bincount(layer, minlength=n)[:n]
+
+    def table(self, slope, g=9.81) -> pd.DataFrame:
+        """z (the layer's middle), its share of the most-filled layer's water, the mean
+        u and the effective viscosity (NaN where u does not grow with height)."""
+        dp = self.dp
+        u = self.u / np.maximum(self.count, 1)
+        z = (np.arange(len(u)) + 0.5) * dp
+        filled = self.count / self.count.max()
+        surface = z[filled > 0.5].max() + 0.5 * dp
+        shear = np.gradient(u, dp)
+        nu = np.where(shear > 0, g * slope * (surface - z) / np.where(shear > 0, shear, 1.0),
+                      np.nan)
+        keep = self.count > 0
+        return pd.DataFrame({"z": z[keep], "water_share": filled[keep], "u": u[keep],
+                             "effective_viscosity": nu[keep]})
 
 
 def scored(row, series, scene) -> dict:
@@ -274,6 +320,42 @@ def _inside(value, band):
     return band[0] <= value <= band[1]
 
 
+def laminar_viscosity(velocity, depth, slope, g=9.81) -> float:
+    """The kinematic viscosity whose laminar film (no slip at the bed, a free surface)
+    carries a depth-mean velocity U at depth h and slope S: nu = g S h^2 / (3 U)."""
+    return g * slope * depth ** 2 / (3.0 * velocity)
+
+
+def turbulent_mean_viscosity(depth, slope, kappa, g=9.81) -> float:
+    """The depth mean of an open channel's turbulent eddy viscosity, nu_t = kappa u* z
+    (1 - z / h) (the parabolic profile that gives the log law), u* = sqrt(g h S):
+    kappa u* h / 6."""
+    return kappa * math.sqrt(g * depth * slope) * depth / 6.0
+
+
+def resistance_lines(table) -> list:
+    """Where the model's resistance comes from: each material's median laminar
+    viscosity of its U against the turbulent depth-mean eddy viscosity of its flow."""
+    from dam_scour.scene.schema import PHYSICS
+
+    kappa = PHYSICS["von_karman"].default
+    lines = ["Where the resistance comes from: the viscosity of a laminar film with the "
+             "model's depth-mean U (g S h^2 / 3U, no slip at the bed) against the depth "
+             f"mean of a turbulent channel's eddy viscosity (kappa u* h / 6, kappa = "
+             f"{kappa:g}), medians over the runs, 1e-4 m2/s:", "",
+             "| grain | n | laminar viscosity of U | turbulent depth mean |", "|---|---|---|---|"]
+    for grain, part in (("light", table[table.rho_s < 2000]),
+                        ("sand", table[table.rho_s >= 2000])):
+        if part.empty:
+            continue
+        lam = [laminar_viscosity(r.velocity, r.model_depth, r.slope) for r in part.itertuples()]
+        turb = [turbulent_mean_viscosity(r.model_depth, r.slope, kappa)
+                for r in part.itertuples()]
+        lines.append(f"| {grain} | {len(part)} | {1e4 * np.median(lam):.2f} "
+                     f"| {1e4 * np.median(turb):.2f} |")
+    return lines + [""]
+
+
 def flume_section(table) -> list:
     """docs/validation.md's section: the per-run table and, per material, the geometric
     mean of each ratio with its scatter against its band."""
@@ -329,4 +411,4 @@ def flume_section(table) -> list:
             verdict = "inside" if _inside(s["geometric_mean"], band) else "outside"
             cells.append(f"{s['geometric_mean']:.2f} ({s['log10_sd']:.2f}), {verdict}")
         lines.append(f"| {which} | {grain} | {len(part)} | " + " | ".join(cells) + " |")
-    return lines + [""]
+    return lines + [""] + resistance_lines(table)
