@@ -186,3 +186,56 @@ def test_every_flume_run_of_the_study_config_is_inside_its_bands():
                          ("q_star_ratio", b["flux"])):
         mean = geometric_summary([s[column] for s in scores])["geometric_mean"]
         assert band[0] <= mean <= band[1], (column, mean)
+
+
+# the study's PVC (Fraccarollo & Capart 2002) and its critical stress written out from
+# Soulsby & Whitehouse (1997): theta_c = 0.0428, (rho_s - rho) g d theta_c = 0.79 Pa
+PVC_DENSITY, PVC_DIAMETER = 1540.0, 0.0035
+PVC_CRITICAL_STRESS = 0.0428 * (PVC_DENSITY - 1000.0) * 9.81 * PVC_DIAMETER
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("share, moves", [
+    pytest.param(0.7, False, marks=KNOWN_GAP), (1.5, True)])
+def test_the_bed_moves_from_the_shields_stress_of_the_flow_s_momentum_balance(share,
+                                                                             moves):
+    """Onset of motion read from the flow's momentum balance, not from the model's wall
+    law: the PVC under a flow 5 cm deep, started at rest, whose drive rho g h S is
+    `share` of tau_c, run to the drive's settle time (3 U / g S of the log law's
+    velocity at that stress, 16 s at least). A flow started from rest under a constant
+    drive approaches its terminal speed from below, so the stress on the bed never
+    exceeds rho g h S: at 0.7 tau_c no grain may be released at any time. At 1.5 tau_c
+    the bed must move: grains released and a mean flux downstream over the last third.
+    Measured at 0.7 tau_c (dp 5 mm): the wall law reads 1.0-1.5 Pa from 36 s on, twice
+    the drive's 0.56 Pa, while the water still accelerates, and the whole top layer is
+    released at 32 s: the model's bed moves below the threshold, a strict expected
+    failure until the bed feels the stress the water loses."""
+    from dam_scour.analysis.flume import SCENE, FlumeProbe
+    from dam_scour.run import start
+    from dam_scour.sediment.yielding import RELEASES
+
+    depth = 0.05
+    slope = share * PVC_CRITICAL_STRESS / (1000.0 * 9.81 * depth)
+    u_star = np.sqrt(9.81 * depth * slope)
+    u_log = u_star / 0.41 * (np.log(30.0 * depth / (2.5 * PVC_DIAMETER)) - 1.0)
+    t_end = max(16.0, np.ceil(3.0 * u_log / (9.81 * slope)))
+    run = start(SCENE, [f"flow.depth={depth}", f"flow.slope={slope}",
+                        f"sediment.density={PVC_DENSITY}",
+                        f"sediment.grain_diameter={PVC_DIAMETER}", f"time.t_end={t_end}"],
+                dp=0.005)
+    probe = FlumeProbe(run.sim)
+    releases = []
+
+    def sample(sim):
+        probe.sample(sim)
+        releases.append(int(sim.sediment.hold_tally[RELEASES]))
+
+    run.sim.run(t_end, run.sim.values["time"]["output_interval"], on_output=sample)
+    series = probe.series()
+    window = series.time >= t_end * (1.0 - STEADY_SHARE) - 1e-9
+    flux = series.bulk_flux[window].mean()
+    if moves:
+        assert releases[-1] > 0 and flux > 0.0, (releases[-1], flux)
+    else:
+        first = next((t for t, r in zip(series.time, releases, strict=True) if r), None)
+        assert max(releases) == 0, f"first release at {first} s"

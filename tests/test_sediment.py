@@ -660,7 +660,8 @@ def test_erosion_onset_is_at_the_shields_stress_of_the_grain():
     a release is above 0.8 tau_c and the first with one below 1.2 tau_c: a threshold 1.5x
     off either way fails one of the two. The stress is the model's own (its wall law), so
     this checks the release rule against that stress, not the stress: the flume check
-    (tests/test_flume.py) holds the stress to the flow's momentum balance."""
+    (tests/test_flume.py) holds the stress to the flow's momentum balance, and its slow
+    onset test reads the onset from the drive of a uniform flow."""
     tau_c = 0.0428 * 540 * 9.81 * 0.0035
     samples = []
 
