@@ -134,6 +134,11 @@ flume:
   runs: [1076, 1077, 1078, 1079, 1080, 1081, 1082, 1083, 1084,
          1059, 1060, 1074, 1061, 1071, 1063, 1073]
   dp: 0.005
+  # snakemake --cores 2 flume_admission: every closure variant (closures.variants) as the
+  # flume check over these runs, the admission rule of docs/closures.md applied. The
+  # light run 1083 alone is the fast version (ten runs, about 10 min); the rule itself
+  # asks for every run of flume.runs (about 5 h)
+  admission_runs: [1083]
 convergence:
   cases: [[500, 25], [500, 0]]        # [apron length, barrier height] in mm
   realizations: 3                     # K per level: the ensemble spread beside the GCI

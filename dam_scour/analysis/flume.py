@@ -320,6 +320,64 @@ def _inside(value, band):
     return band[0] <= value <= band[1]
 
 
+def admission_table(scores, variants) -> pd.DataFrame:
+    """The admission rule of docs/closures.md applied to flume runs under each closure
+    variant: per variant, the geometric means over its steady runs of the velocity
+    ratio, of the stress ratio of its own bed-shear estimator and of the flux ratio,
+    each against its band (bands()), and admitted where all three lie inside. A variant
+    with no steady run is not admitted, and says so.
+
+    `scores`: one row per (variant, run) with the columns of score(); `variants`:
+    name -> its --set list (the estimator is the quadratic drag where it sets it)."""
+    b = bands()
+    rows = []
+    for name, settings in variants.items():
+        part = scores[scores.variant == name]
+        steady = part[part.steady.astype(bool)]
+        stress = ("tau_quadratic_drag_ratio"
+                  if "sediment.bed_shear=quadratic_drag" in settings else "tau_log_law_ratio")
+        row = {"variant": name, "settings": " ".join(settings), "runs": len(part),
+               "steady_runs": len(steady)}
+        inside = []
+        for check, column, band in (("velocity", "velocity_ratio", b["velocity"]),
+                                    ("stress", stress, b["stress"]),
+                                    ("flux", "q_star_ratio", b["flux"])):
+            mean = geometric_summary(steady[column])["geometric_mean"]
+            row[f"{check}_ratio"] = mean
+            row[f"{check}_inside"] = bool(_inside(mean, band)) if len(steady) else False
+            inside.append(row[f"{check}_inside"])
+        row["admitted"] = bool(len(steady) and all(inside))
+        row["why"] = ("no steady run" if not len(steady) else
+                      ", ".join(c for c, ok in zip(("velocity", "stress", "flux"), inside,
+                                                   strict=True) if not ok))
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def admission_lines(table) -> list:
+    """docs/validation.md's table of the admission rule applied (admission_table)."""
+    code = ", ".join(sorted(set(table.code))) if "code" in table else "?"
+    runs = table.run_ids.iloc[0] if "run_ids" in table else "?"
+    lines = ["### The admission rule applied", "",
+             "Each closure variant of the closure study (`closures.variants`) as the flume "
+             f"check over runs {runs} (`snakemake --cores 2 flume_admission`), code {code}: "
+             "the geometric mean of each ratio over the steady runs against its band "
+             "(docs/closures.md, \"Admission by measurement\"); the stress is the "
+             "variant's own estimator's.", "",
+             "| variant | steady runs | U / U_ref | stress / rho g h S | q* ratio "
+             "| admitted |", "|---|---|---|---|---|---|"]
+
+    def cell(r, check):
+        v = getattr(r, f"{check}_ratio")
+        return "-" if pd.isna(v) else f"{v:.2f}" + ("" if getattr(r, f"{check}_inside")
+                                                     else " (outside)")
+    for r in table.itertuples():
+        admitted = "yes" if r.admitted else f"no: {r.why}"
+        lines.append(f"| `{r.variant}` | {r.steady_runs} of {r.runs} | {cell(r, 'velocity')} "
+                     f"| {cell(r, 'stress')} | {cell(r, 'flux')} | {admitted} |")
+    return lines + [""]
+
+
 def laminar_viscosity(velocity, depth, slope, g=9.81) -> float:
     """The kinematic viscosity whose laminar film (no slip at the bed, a free surface)
     carries a depth-mean velocity U at depth h and slope S: nu = g S h^2 / (3 U)."""

@@ -97,3 +97,49 @@ rule flume_check:
         "results/benchmarks/flume_check.tsv"
     script:
         "../scripts/flume_table.py"
+
+
+rule flume_variant_run:
+    """One flume run under one closure variant of the closure study (closures.variants)."""
+    output:
+        score="results/validation/flume_variants/{variant}/{run}.json",
+        series="results/validation/flume_variants/{variant}/{run}_series.csv",
+    wildcard_constraints:
+        run=r"\d+",
+        variant=r"[A-Za-z0-9_]+",
+    params:
+        dp=config["flume"]["dp"],
+        overrides=lambda w: config["closures"]["variants"][w.variant],
+        numba_cache=config["numba_cache_dir"],
+    threads: 1
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/flume_variants/{variant}_{run}.log",
+    benchmark:
+        "results/benchmarks/flume_variants/{variant}_{run}.tsv"
+    script:
+        "../scripts/flume_run.py"
+
+
+rule flume_admission:
+    """The admission rule (docs/closures.md) applied: every closure variant's flume
+    scores over flume.admission_runs, admitted or not (copy the table to
+    docs/validation/flume_admission.csv, with the code column, to render it)."""
+    input:
+        expand("results/validation/flume_variants/{variant}/{run}.json",
+               variant=list(config["closures"]["variants"]),
+               run=config["flume"]["admission_runs"]),
+    output:
+        "results/validation/flume_admission.csv",
+    params:
+        variants=config["closures"]["variants"],
+        runs=config["flume"]["admission_runs"],
+    conda:
+        "../envs/sph.yaml"
+    log:
+        "results/logs/flume_admission.log",
+    benchmark:
+        "results/benchmarks/flume_admission.tsv"
+    script:
+        "../scripts/flume_admission.py"

@@ -277,6 +277,11 @@ properties:
         type: number
         exclusiveMinimum: 0
         description: particle spacing of the flume runs (m)
+      admission_runs:
+        type: array
+        items: {type: integer}
+        minItems: 1
+        description: "snakemake flume_admission: the runs every closure variant is scored on (flume.runs for the full rule)"
     additionalProperties: false
   convergence:
     type: object
