@@ -10,6 +10,8 @@ they fail the suite the moment the model enters a band, so that the marker is re
 and the band, never widened, becomes an assertion.
 """
 
+import math
+
 import numpy as np
 import pytest
 import yaml
@@ -18,6 +20,7 @@ from conftest import ROOT
 from dam_scour.analysis.flume import (
     STEADY_SHARE,
     VelocityProfile,
+    admission_table,
     bands,
     flume_runs,
     geometric_summary,
@@ -95,6 +98,38 @@ def test_the_resistance_viscosities_are_those_of_their_profiles():
     nu_t = kappa * u_star * z * (1.0 - z / h)
     assert turbulent_mean_viscosity(h, S, kappa) == pytest.approx(trapezoid(nu_t, z) / h,
                                                                   rel=1e-6)
+
+
+def test_the_admission_rule_admits_only_a_variant_inside_every_band():
+    """admission_table on made-up scores at the middle and the edges of the bands: a
+    variant whose three geometric means lie inside is admitted; one whose flow is 0.6
+    of the flume's is not, for the velocity alone; the quadratic drag's stress is read
+    from its own estimator (here outside while the log law's is inside); a variant with
+    no steady run is not admitted whatever its ratios; unsteady runs do not count."""
+    import pandas as pd
+    b = bands()
+    mid = {k: math.sqrt(lo * hi) for k, (lo, hi) in b.items()}
+
+    def run(variant, velocity=mid["velocity"], log_law=mid["stress"], drag=mid["stress"],
+            flux=mid["flux"], steady=True):
+        return {"variant": variant, "velocity_ratio": velocity, "tau_log_law_ratio": log_law,
+                "tau_quadratic_drag_ratio": drag, "q_star_ratio": flux, "steady": steady}
+    scores = pd.DataFrame([
+        run("good"), run("good", flux=0.9 * b["flux"][1]),
+        run("good", velocity=0.01, steady=False),  # left out: not steady
+        run("slow_flow", velocity=0.6), run("slow_flow", velocity=0.6),
+        run("drag", drag=0.5 * b["stress"][0]),
+        run("never_steady", steady=False)])
+    variants = {"good": [], "slow_flow": ["sediment.bedload=nielsen"],
+                "drag": ["sediment.bed_shear=quadratic_drag"], "never_steady": []}
+    table = admission_table(scores, variants).set_index("variant")
+    assert table.loc["good", "admitted"] and table.loc["good", "steady_runs"] == 2
+    assert table.loc["good", "runs"] == 3
+    assert not table.loc["slow_flow", "admitted"] and table.loc["slow_flow", "why"] == "velocity"
+    assert table.loc["slow_flow", "velocity_ratio"] == pytest.approx(0.6)
+    assert not table.loc["drag", "admitted"] and table.loc["drag", "why"] == "stress"
+    assert not table.loc["never_steady", "admitted"]
+    assert table.loc["never_steady", "why"] == "no steady run"
 
 
 @pytest.fixture(scope="module")

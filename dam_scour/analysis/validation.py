@@ -13,14 +13,14 @@ from pathlib import Path
 
 import pandas as pd
 
-from dam_scour.analysis.flume import flume_section
+from dam_scour.analysis.flume import admission_lines, flume_section
 from dam_scour.analysis.onset import materials_of_scenes, onset_section
 from dam_scour.analysis.verdicts import ladder_steps
 from dam_scour.case import Case, case_label
 
 MM = 1000.0
 RECORDS = ("ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv", "knobs_coefh.csv",
-           "flume_runs.csv")
+           "flume_runs.csv", "flume_admission.csv")
 
 
 def _mm(v, digits=1):
@@ -130,4 +130,5 @@ def validation_page(folder) -> str:
     lines += knob_section(pd.read_csv(folder / "knobs_coefh.csv"))
     lines += onset_section(materials_of_scenes())
     lines += flume_section(pd.read_csv(folder / "flume_runs.csv"))
+    lines += admission_lines(pd.read_csv(folder / "flume_admission.csv"))
     return "\n".join(lines).rstrip() + "\n"

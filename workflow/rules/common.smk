@@ -78,7 +78,8 @@ except importlib.metadata.PackageNotFoundError:
     pass
 # the validation records that docs/validation.md is rendered from (rule validation_page)
 VALIDATION_RECORDS = [
-    "ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv", "knobs_coefh.csv", "flume_runs.csv"]
+    "ladder_levels.csv", "paper_run.csv", "knobs_cfl.csv", "knobs_coefh.csv", "flume_runs.csv",
+    "flume_admission.csv"]
 case_name = CASE.case_name
 case_lengths_mm = CASE.case_lengths_mm
 
