@@ -289,7 +289,7 @@ convergence:
   profile_time: 0.3
   formal_order: 2.0
   scour_reach: 1.0
-  knobs: {case: [500, 0], dp_um: 25000, cfl: [0.2, 0.3], coefsound: [20],
+  knobs: {case: [500, 0], dp_um: 25000, cfl: [0.2, 0.3], coefsound: [20], coefh: [1.0],
           base: {cfl: 0.3, coefsound: 20}}
 """
 
@@ -357,6 +357,9 @@ def test_convergence_target_on_a_tiny_ladder(finished):
     assert summary.loc[("cfl", 0.2), "verdict"] == "reference"  # the smallest CFL
     assert summary.loc[("cfl", 0.3), "verdict"] in ("resolved", "not resolved")
     assert summary.loc[("coefsound", 20), "cfl"] == 0.3  # varied around the base
+    # the smoothing length's single value is the base runs, its own reference
+    assert summary.loc[("coefh", 1.0), "verdict"] == "reference"
+    assert summary.loc[("coefh", 1.0), "cfl"] == 0.3 and set(knobs.coefh) == {1.0}
     assert np.all(summary.runs == 2)
     assert np.all(np.isfinite(summary.density_error_water_p999))
     for name in ("convergence_cost_vs_error", "fig8_scour_vs_barrier_height_gci",
