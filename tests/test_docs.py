@@ -78,9 +78,13 @@ def test_the_closure_ledger_is_rendered_from_its_effects_record():
     from dam_scour.analysis.ledger import render_ledger
 
     effects = pd.read_csv(ROOT / "docs" / "validation" / "closure_effects.csv")
+    admission = pd.read_csv(ROOT / "docs" / "validation" / "flume_admission.csv")
     template = (ROOT / "workflow" / "templates" / "closures.md").read_text()
-    assert (ROOT / "docs" / "closures.md").read_text() == render_ledger(template, effects), \
-        "stale: run snakemake --cores 1 docs/closures.md"
+    assert (ROOT / "docs" / "closures.md").read_text() == render_ledger(
+        template, effects, admission), "stale: run snakemake --cores 1 docs/closures.md"
+    # every variant of the closure study has its admission verdict on the page
+    config = yaml.safe_load((ROOT / "params" / "study.yaml").read_text())
+    assert list(admission.variant) == list(config["closures"]["variants"])
     assert (effects.realizations >= 3).all()
 
 

@@ -56,3 +56,20 @@ def test_the_page_puts_each_variants_effects_in_its_cell():
     assert "dp = 12.5 mm, K = 3" in page and "{{" not in page
     with pytest.raises(KeyError, match="nowhere"):
         render_ledger("{{effect: nowhere}}", table)
+
+
+def test_the_page_puts_the_admission_record_where_the_template_asks():
+    """{{admission}} becomes the admission table, one row a variant with its verdict
+    and, for a variant outside a band, which check it fails; a template that asks for
+    it without a record is an error, not a page with the placeholder left in."""
+    import pandas as pd
+    admission = pd.DataFrame([
+        {"variant": "reference", "runs": 1, "steady_runs": 1, "velocity_ratio": 0.61,
+         "velocity_inside": False, "stress_ratio": 1.0, "stress_inside": True,
+         "flux_ratio": 1.1, "flux_inside": True, "admitted": False, "why": "velocity",
+         "run_ids": "1083"}])
+    page = render_ledger("{{admission}}\n", _effects(), admission)
+    assert "| `reference` | 1 of 1 | 0.61 (outside) | 1.00 | 1.10 | no: velocity |" in page
+    assert "runs 1083" in page and "{{" not in page
+    with pytest.raises(ValueError, match="admission"):
+        render_ledger("{{admission}}\n", _effects())

@@ -354,28 +354,33 @@ def admission_table(scores, variants) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def admission_lines(table) -> list:
-    """docs/validation.md's table of the admission rule applied (admission_table)."""
-    code = ", ".join(sorted(set(table.code))) if "code" in table else "?"
-    runs = table.run_ids.iloc[0] if "run_ids" in table else "?"
-    lines = ["### The admission rule applied", "",
-             "Each closure variant of the closure study (`closures.variants`) as the flume "
-             f"check over runs {runs} (`snakemake --cores 2 flume_admission`), code {code}: "
-             "the geometric mean of each ratio over the steady runs against its band "
-             "(docs/closures.md, \"Admission by measurement\"); the stress is the "
-             "variant's own estimator's.", "",
-             "| variant | steady runs | U / U_ref | stress / rho g h S | q* ratio "
-             "| admitted |", "|---|---|---|---|---|---|"]
-
+def admission_rows(table) -> list:
+    """The admission table (admission_table) as Markdown rows: each variant's steady
+    runs, its three geometric-mean ratios (marked where outside their band) and the
+    verdict."""
     def cell(r, check):
         v = getattr(r, f"{check}_ratio")
         return "-" if pd.isna(v) else f"{v:.2f}" + ("" if getattr(r, f"{check}_inside")
                                                      else " (outside)")
+    lines = ["| variant | steady runs | U / U_ref | stress / rho g h S | q* ratio "
+             "| admitted |", "|---|---|---|---|---|---|"]
     for r in table.itertuples():
         admitted = "yes" if r.admitted else f"no: {r.why}"
         lines.append(f"| `{r.variant}` | {r.steady_runs} of {r.runs} | {cell(r, 'velocity')} "
                      f"| {cell(r, 'stress')} | {cell(r, 'flux')} | {admitted} |")
-    return lines + [""]
+    return lines
+
+
+def admission_lines(table) -> list:
+    """docs/validation.md's section of the admission rule applied (admission_table)."""
+    code = ", ".join(sorted(set(table.code))) if "code" in table else "?"
+    runs = table.run_ids.iloc[0] if "run_ids" in table else "?"
+    return ["### The admission rule applied", "",
+            "Each closure variant of the closure study (`closures.variants`) as the flume "
+            f"check over runs {runs} (`snakemake --cores 2 flume_admission`), code {code}: "
+            "the geometric mean of each ratio over the steady runs against its band "
+            "(docs/closures.md, \"Admission by measurement\"); the stress is the "
+            "variant's own estimator's.", ""] + admission_rows(table) + [""]
 
 
 def laminar_viscosity(velocity, depth, slope, g=9.81) -> float:

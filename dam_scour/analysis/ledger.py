@@ -88,14 +88,25 @@ def effect_cell(effects: pd.DataFrame, variants) -> str:
     return "; ".join(parts)
 
 
-def render_ledger(template: str, effects: pd.DataFrame) -> str:
+def render_ledger(template: str, effects: pd.DataFrame, admission=None) -> str:
     """The ledger page: the template with each {{effect: ...}} replaced by its cell,
-    and the record's provenance (cases, dp, K) where {{effect_setup}} stands."""
+    the record's provenance (cases, dp, K) where {{effect_setup}} stands, and the
+    admission record's table (analysis.flume.admission_table) where {{admission}}
+    stands."""
+    from dam_scour.analysis.flume import admission_rows
+
     cases = list(dict.fromkeys(effects.case))
     dp = effects.dp.dropna().unique()
     k = int(effects.realizations.min()) if len(effects) else 0
     setup = (f"{' / '.join(cases)}, dp = {dp[0] * 1000:g} mm, K = {k} realizations per "
              "case and variant" if len(dp) else "no record")
     text = template.replace("{{effect_setup}}", setup)
+    if "{{admission}}" in text:
+        if admission is None:
+            raise ValueError("the template has {{admission}} but no admission record")
+        runs = admission.run_ids.iloc[0] if "run_ids" in admission else "?"
+        text = text.replace("{{admission}}", "\n".join(
+            [f"Over flume runs {runs} (`snakemake --cores 2 flume_admission`; validation.md, "
+             "\"The admission rule applied\"):", ""] + admission_rows(admission)))
     return PLACEHOLDER.sub(
         lambda m: effect_cell(effects, [v.strip() for v in m.group(1).split(",")]), text)

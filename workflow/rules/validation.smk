@@ -38,11 +38,13 @@ rule params_readme:
 
 rule closures_page:
     """docs/closures.md, the closure ledger, from its template (workflow/templates/) and
-    the committed record of the one-at-a-time effects (docs/validation/closure_effects.csv,
-    a copy of closure_effects' results/closures/effects.csv)."""
+    the committed records of the one-at-a-time effects (docs/validation/closure_effects.csv,
+    a copy of closure_effects' results/closures/effects.csv) and of the admission rule
+    applied (docs/validation/flume_admission.csv, of flume_admission)."""
     input:
         template="workflow/templates/closures.md",
         effects="docs/validation/closure_effects.csv",
+        admission="docs/validation/flume_admission.csv",
     output:
         "docs/closures.md",
     conda:
