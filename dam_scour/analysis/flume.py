@@ -26,6 +26,7 @@ import pandas as pd
 
 from dam_scour import reference_data
 from dam_scour.phases import SEDIMENT, WATER
+from dam_scour.scene.schema import PHYSICS
 from dam_scour.sediment.skeleton import bed_shear_stress, log_law_drag_coefficient
 
 MM = 1000.0
@@ -399,8 +400,6 @@ def turbulent_mean_viscosity(depth, slope, kappa, g=9.81) -> float:
 def resistance_lines(table) -> list:
     """Where the model's resistance comes from: each material's median laminar
     viscosity of its U against the turbulent depth-mean eddy viscosity of its flow."""
-    from dam_scour.scene.schema import PHYSICS
-
     kappa = PHYSICS["von_karman"].default
     lines = ["Where the resistance comes from: the viscosity of a laminar film with the "
              "model's depth-mean U (g S h^2 / 3U, no slip at the bed) against the depth "

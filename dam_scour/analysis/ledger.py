@@ -10,6 +10,7 @@ import pandas as pd
 
 from dam_scour.analysis.database import figure_of_merit
 from dam_scour.analysis.ensemble import compare_paired, paired_interval
+from dam_scour.analysis.flume import admission_rows
 from dam_scour.case import case_label
 
 COLUMNS = ["variant", "settings", "apron_length", "barrier_height", "case", "dp",
@@ -93,8 +94,6 @@ def render_ledger(template: str, effects: pd.DataFrame, admission=None) -> str:
     the record's provenance (cases, dp, K) where {{effect_setup}} stands, and the
     admission record's table (analysis.flume.admission_table) where {{admission}}
     stands."""
-    from dam_scour.analysis.flume import admission_rows
-
     cases = list(dict.fromkeys(effects.case))
     dp = effects.dp.dropna().unique()
     k = int(effects.realizations.min()) if len(effects) else 0

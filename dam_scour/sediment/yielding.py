@@ -163,8 +163,8 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
             # the flow no longer drives it: its stress below hold_ratio of the strength,
             # or a bed-load law that carries nothing at this stress (a limit of 0 would
             # pin the grain where it is, not stop it)
-            law_speed = bedload_speed(tau_b[c], dp, yp) if limited else math.inf
-            carried = not fine or law_speed > 0.0
+            law_speed = bedload_speed(tau_b[c], dp, yp) if limited and fine else math.inf
+            carried = law_speed > 0.0
             stopping = (ratio < yp.hold_ratio or not carried) and not excess
             if by_speed:
                 resting = speed2 < rest2
@@ -189,7 +189,7 @@ def update_holds(x, z, vx, vz, ax, az, mass, phase, is_fluid, cv, gxx, gxz, gzx,
                 # the number of particles it spans (one, partly sheared, below dp). With
                 # particle_scale not on a face in excess: a limit there pins a face under
                 # a current below the Shields stress (the law's flux, and its speed, is 0)
-                speed_cap[a] = law_speed
+                speed_cap[a] = law_speed if fine else bedload_speed(tau_b[c], dp, yp)
             elif stopping and not (on_face and by_speed):
                 # a narrow face vetoes a hold by speed; under a granular law the law's own
                 # rest decides (a flowing front that reads as a narrow face for a step
