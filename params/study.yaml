@@ -79,6 +79,10 @@ closures:
     bedload_layer_twice: [sediment.bedload_layer=0.02]
     shear_height_half: [sediment.shear_height=0.01]
     shear_height_twice: [sediment.shear_height=0.04]
+    # the failure model: faces at the particle's scale, and a dense granular flow law
+    # for released grains (docs/sediment_model.md sections 3a and 3b)
+    particle_scale_faces: [sediment.face_rules=particle_scale]
+    granular_flow: [sediment.flow_law=granular]
   # the ledger's measured column (snakemake --cores 2 closure_effects, docs/closures.md):
   # every variant above and each constant below moved alone to an end of its range, on
   # these cases ([apron length, barrier height] in mm), against the reference
