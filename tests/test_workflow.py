@@ -239,20 +239,27 @@ def test_claims_table_is_computed(finished):
 
 def test_answer_page_is_written_from_the_results(finished):
     """results/answer.md carries what the study's own files say, not typed numbers: the
-    optimum's statement, every case's mean in mm (to the page's 0.1 mm), every claim's
-    verdict, and the code version and machine the runs recorded."""
+    optimum's statement, every case's mean in mm (to the page's 0.1 mm) and its share of
+    outputs with a face steeper than phi + 10 deg (to 0.01), every claim's verdict, and
+    the code version and machine the runs recorded."""
     page = (finished / "results" / "answer.md").read_text()
     best = json.loads((finished / "results" / "optimum.json").read_text())
     assert best["statement"] in page
     ds = xr.open_dataset(finished / "results" / "study.nc")
-    grid = [line for line in page.splitlines() if line.startswith("| 0.")]
-    assert len(grid) == ds.sizes["apron_length"]
-    means = ds.max_scour_depth.mean("realization") * 1000
-    for line, L in zip(grid, ds.apron_length.values, strict=True):
-        cells = [c.strip().strip("*").split(" +- ")[0] for c in line.strip("|").split("|")[1:]]
-        want = [f"{float(means.sel(apron_length=L, barrier_height=H)):.1f}"
-                for H in ds.barrier_height.values]
-        assert cells == want, (line, want)
+    cases, faces = page.split("## Faces steeper than the friction angle")
+    faces = faces.split("## The paper's claims")[0]
+    for part, name, scale, digits in ((cases, "max_scour_depth", 1000, 1),
+                                      (faces, "steep_face_fraction", 1, 2)):
+        grid = [line for line in part.splitlines() if line.startswith("| 0.")]
+        assert len(grid) == ds.sizes["apron_length"], name
+        means = ds[name].mean("realization") * scale
+        for line, L in zip(grid, ds.apron_length.values, strict=True):
+            cells = [c.strip().strip("*").split(" +- ")[0].split(" (")[0]
+                     for c in line.strip("|").split("|")[1:]]
+            want = [f"{float(means.sel(apron_length=L, barrier_height=H)):.{digits}f}"
+                    for H in ds.barrier_height.values]
+            want = ["-" if w == "nan" else w for w in want]
+            assert cells == want, (name, line, want)
     claims = pd.read_csv(finished / "results" / "claims.csv")
     rows = [line for line in page.splitlines() if line.startswith(("| a", "| the "))]
     assert [r.rsplit("|", 2)[-2].strip() for r in rows] == list(claims.verdict)

@@ -48,6 +48,35 @@ def case_grid(table, best):
     return lines
 
 
+def face_grid(ds, confidence=0.95):
+    """How often and how long the scour reach holds a face steeper than phi + 10 deg
+    (study.nc's steep_face_fraction and steep_face_longest) per case, as a Markdown
+    grid: the fraction of the window's outputs and the longest stretch (s), ensemble
+    means +- half their confidence interval; [] for a study without the diagnostic."""
+    if "steep_face_fraction" not in ds or "steep_face_longest" not in ds:
+        return []
+    share = case_table(ds, "steep_face_fraction", confidence=confidence)
+    longest = case_table(ds, "steep_face_longest", confidence=confidence)
+    Hs = sorted(share.barrier_height.unique())
+    lines = ["| L (m) \\ H (mm) | " + " | ".join(f"{h * MM:g}" for h in Hs) + " |",
+             "|---|" + "---|" * len(Hs)]
+
+    def cell(table, L, H, digits):
+        r = table[(table.apron_length == L) & (table.barrier_height == H)]
+        if r.empty or not math.isfinite(r.iloc[0]["mean"]):
+            return "-"
+        r = r.iloc[0]
+        text = f"{r['mean']:.{digits}f}"
+        if r["n"] > 1 and math.isfinite(r["ci_high"]):
+            text += f" +- {0.5 * (r['ci_high'] - r['ci_low']):.{digits}f}"
+        return text
+
+    for L in sorted(share.apron_length.unique()):
+        cells = [f"{cell(share, L, H, 2)} ({cell(longest, L, H, 2)} s)" for H in Hs]
+        lines.append(f"| {L:g} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def claims_table(claims):
     """The claims with each effect and interval to the precision the interval supports."""
     lines = ["| claim | case | effect | interval | verdict |", "|---|---|---|---|---|"]
@@ -198,6 +227,7 @@ def answer_page(study, optimum_json, claims_csv, catalogue_csv, name, instant=No
         k = int(ds.sizes.get("realization", 1))
         confidence = float(best.get("confidence", 0.95))
         prov = provenance(ds, catalogue, run_attrs)
+        faces = face_grid(ds, confidence)
     others = [c for c in best.get("indistinguishable", [])
               if not (math.isclose(c["apron_length"], best["apron_length"])
                       and math.isclose(c["barrier_height"], best["barrier_height"]))]
@@ -242,6 +272,15 @@ def answer_page(study, optimum_json, claims_csv, catalogue_csv, name, instant=No
               f"Ensemble mean in mm +- half its {confidence:.0%} t-interval, K = {k} "
               "realizations per case; bold: the least mean.", ""]
     lines += case_grid(table, best)
+    if faces:
+        lines += ["", "## Faces steeper than the friction angle", "",
+                  "A cohesionless bed under water cannot hold a face steeper than its "
+                  "friction angle phi; the model's does for a while (docs/sediment_model.md, "
+                  "Limits). Per case: the fraction of the analysis window's outputs whose "
+                  "scour reach has a face steeper than phi + 10 deg over `bed.face_width`, "
+                  "and in brackets the longest stretch of them, ensemble means +- half "
+                  f"their {confidence:.0%} t-interval.", ""]
+        lines += faces
     lines += ["", "## The paper's claims", "",
               "holds / refuted: the 95 % interval excludes zero; not resolved: it does not. "
               "A claim of no effect holds where its 90 % interval lies inside the design "
