@@ -140,8 +140,8 @@ flume:
   dp: 0.005
   # snakemake --cores 2 flume_admission: every closure variant (closures.variants) as the
   # flume check over these runs, the admission rule of docs/closures.md applied. The
-  # light run 1083 alone is the fast version (ten runs, about 10 min); the rule itself
-  # asks for every run of flume.runs (about 5 h)
+  # light run 1083 alone is the fast version (a run a variant, about 10 min); the rule
+  # itself asks for every run of flume.runs (about an hour of one core a variant)
   admission_runs: [1083]
 convergence:
   cases: [[500, 25], [500, 0]]        # [apron length, barrier height] in mm
