@@ -23,9 +23,9 @@ def _mm(v, digits=1):
     return "-" if v is None or not math.isfinite(v) else f"{v * MM:.{digits}f}"
 
 
-def case_grid(table, best):
-    """The figure of merit per case as a Markdown grid (rows L, columns H): ensemble
-    mean +- half its confidence interval, mm; the least case in bold."""
+def _grid(table, cell):
+    """A Markdown grid of the cases of a case_table (rows L, columns H); cell(row, L, H)
+    formats one case's row (None where the case is missing)."""
     Ls = sorted(table.apron_length.unique())
     Hs = sorted(table.barrier_height.unique())
     lines = ["| L (m) \\ H (mm) | " + " | ".join(f"{h * MM:g}" for h in Hs) + " |",
@@ -34,47 +34,55 @@ def case_grid(table, best):
         cells = []
         for H in Hs:
             row = table[(table.apron_length == L) & (table.barrier_height == H)]
-            if row.empty:
-                cells.append("")
-                continue
-            r = row.iloc[0]
-            text = _mm(r["mean"])
-            if r["n"] > 1 and math.isfinite(r["ci_high"]):
-                text += f" +- {_mm(0.5 * (r['ci_high'] - r['ci_low']))}"
-            if math.isclose(L, best["apron_length"]) and math.isclose(H, best["barrier_height"]):
-                text = f"**{text}**"
-            cells.append(text)
+            cells.append(cell(None if row.empty else row.iloc[0], L, H))
         lines.append(f"| {L:g} | " + " | ".join(cells) + " |")
     return lines
+
+
+def _mean_pm(r, show):
+    """An ensemble mean +- half its confidence interval, each through show()."""
+    text = show(r["mean"])
+    if r["n"] > 1 and math.isfinite(r["ci_high"]):
+        text += f" +- {show(0.5 * (r['ci_high'] - r['ci_low']))}"
+    return text
+
+
+def case_grid(table, best):
+    """The figure of merit per case as a Markdown grid (rows L, columns H): ensemble
+    mean +- half its confidence interval, mm; the least case in bold."""
+    def cell(r, L, H):
+        if r is None:
+            return ""
+        text = _mean_pm(r, _mm)
+        if math.isclose(L, best["apron_length"]) and math.isclose(H, best["barrier_height"]):
+            text = f"**{text}**"
+        return text
+    return _grid(table, cell)
 
 
 def face_grid(ds, confidence=0.95):
     """How often and how long the scour reach holds a face steeper than phi + 10 deg
     (study.nc's steep_face_fraction and steep_face_longest) per case, as a Markdown
-    grid: the fraction of the window's outputs and the longest stretch (s), ensemble
-    means +- half their confidence interval; [] for a study without the diagnostic."""
+    grid: the fraction of the window's outputs and, in brackets, the longest stretch
+    (s), ensemble means +- half their confidence interval; [] for a study without the
+    diagnostic."""
     if "steep_face_fraction" not in ds or "steep_face_longest" not in ds:
         return []
     share = case_table(ds, "steep_face_fraction", confidence=confidence)
-    longest = case_table(ds, "steep_face_longest", confidence=confidence)
-    Hs = sorted(share.barrier_height.unique())
-    lines = ["| L (m) \\ H (mm) | " + " | ".join(f"{h * MM:g}" for h in Hs) + " |",
-             "|---|" + "---|" * len(Hs)]
+    longest = case_table(ds, "steep_face_longest", confidence=confidence).set_index(
+        ["apron_length", "barrier_height"])
 
-    def cell(table, L, H, digits):
-        r = table[(table.apron_length == L) & (table.barrier_height == H)]
-        if r.empty or not math.isfinite(r.iloc[0]["mean"]):
+    def two_digits(v):
+        return f"{v:.2f}" if math.isfinite(v) else "-"
+
+    def cell(r, L, H):
+        if r is None:
             return "-"
-        r = r.iloc[0]
-        text = f"{r['mean']:.{digits}f}"
-        if r["n"] > 1 and math.isfinite(r["ci_high"]):
-            text += f" +- {0.5 * (r['ci_high'] - r['ci_low']):.{digits}f}"
-        return text
-
-    for L in sorted(share.apron_length.unique()):
-        cells = [f"{cell(share, L, H, 2)} ({cell(longest, L, H, 2)} s)" for H in Hs]
-        lines.append(f"| {L:g} | " + " | ".join(cells) + " |")
-    return lines
+        if not math.isfinite(r["mean"]):
+            return "- (- s)"
+        return (f"{_mean_pm(r, two_digits)} "
+                f"({_mean_pm(longest.loc[(L, H)], two_digits)} s)")
+    return _grid(share, cell)
 
 
 def claims_table(claims):
