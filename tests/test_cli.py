@@ -23,7 +23,9 @@ def solver(*args, cwd=None):
 
 def test_run_writes_cf_dataset(tmp_path):
     out = tmp_path / "run"
-    r = solver("run", "still_water", "--out", str(out), "--dp", "0.05", "--t-end", "0.1",
+    # dp 0.025 (0.2-0.3 s of time loop): at 0.05 the loop took 0.1 s, and one 12 ms
+    # pause of a busy machine was enough to fail the time accounting below
+    r = solver("run", "still_water", "--out", str(out), "--dp", "0.025", "--t-end", "0.1",
                "--set", "time.output_interval=0.05", "--threads", "1")
     assert r.returncode == 0, r.stderr
     ds = xr.open_dataset(out / "run.nc")
@@ -36,14 +38,15 @@ def test_run_writes_cf_dataset(tmp_path):
     assert ds.attrs["Conventions"] == "CF-1.8"
     params = run_parameters(ds)
     assert params["tank.length"] == 1.0
-    assert params["resolution.dp"] == 0.05
+    assert params["resolution.dp"] == 0.025
     assert not [k for k in ds.attrs if "." in k]  # CF attribute names hold no dots
     for key in ("dp", "n_particles", "n_steps", "wall_time_s", "solver_version",
                 "config_sha256", "history"):
         assert key in ds.attrs
     assert ds.free_surface_elevation.dims == ("time", "x")
     # the timed parts of the steps account for the run's wall time: all but the Python
-    # loop between them (10 %: its share in a run this small)
+    # loop between them (1-2 % in a run this small; 10 % leaves room for a pause of the
+    # machine of some 20 ms)
     parts = sum(ds.attrs[f"time_{p}_s"] for p in PARTS)
     assert 0.9 * ds.attrs["wall_time_s"] <= parts <= ds.attrs["wall_time_s"]
     assert (out / "scene.resolved.yaml").exists()
