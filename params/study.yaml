@@ -157,10 +157,10 @@ convergence:
   knobs:
     case: [500, 25]
     dp_um: 12500
-    cfl: [0.1, 0.2, 0.3, 0.4, 0.5]
+    cfl: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]
     coefsound: [10, 20, 40]
     coefh: [0.85, 0.92, 1.0]
     # the scene's setting, which each knob varies around; every setting runs K
     # (convergence.realizations) realizations and is judged against the most
     # conservative one (results/knobs_summary.csv)
-    base: {cfl: 0.4, coefsound: 20, coefh: 1.0}
+    base: {cfl: 0.6, coefsound: 20, coefh: 1.0}

@@ -65,7 +65,7 @@ def drift(rows):
 
 
 @pytest.mark.parametrize("integrator", ["symplectic", "leapfrog"])
-@pytest.mark.parametrize("cfl", [0.2, 0.3, 0.4, 0.5])
+@pytest.mark.parametrize("cfl", [0.2, 0.4, 0.6, 0.7])
 def test_free_droplet_keeps_its_energy(cfl, integrator):
     """Symplectic with the trapezoid (the default) and the leapfrog, up to the largest
     accepted CFL: no energy drift beyond 1 % over 24 periods (the bound: a tenth of what

@@ -72,7 +72,7 @@ def test_tallest_barrier_at_fine_resolution():
 
 
 @pytest.mark.parametrize("overrides, dp", [
-    (["physics.cfl=0.5", "barrier.height=0.1"], 0.02),  # the largest CFL accepted
+    (["physics.cfl=0.7", "barrier.height=0.1"], 0.02),  # the largest CFL accepted
     (["physics.coefsound=10", "barrier.height=0.1"], 0.02),  # the softest sound speed
     (["physics.coefh=0.75", "barrier.height=0.1"], 0.02),  # the narrowest kernel
     (["barrier.height=0.025"], 0.0125),  # the barrier only two particles tall
@@ -87,7 +87,7 @@ def test_knobs_at_their_limits(overrides, dp):
 
 
 @pytest.mark.parametrize("override, parameter", [
-    ("physics.cfl=0.55", "physics.cfl"),
+    ("physics.cfl=0.75", "physics.cfl"),
     ("physics.cfl=0", "physics.cfl"),
     ("physics.coefsound=0", "physics.coefsound"),
     ("physics.coefsound=500", "physics.coefsound"),

@@ -63,7 +63,7 @@ def test_dam_break_front_follows_koshizuka_oka(ko_data, integrator):
     assert sim.force_evaluations == (sim.steps if integrator == "leapfrog" else 2 * sim.steps)
 
 
-@pytest.mark.parametrize("overrides", [[], ["physics.integrator=leapfrog", "physics.cfl=0.5"]])
+@pytest.mark.parametrize("overrides", [[], ["physics.integrator=leapfrog", "physics.cfl=0.7"]])
 def test_poiseuille_profile_matches_analytic(overrides):
     """Case 3: body-force-driven flow between plates; steady profile within 2 % of
     u(z) = F z (D - z) / (2 nu) (relative to the centre speed). Every step is set by

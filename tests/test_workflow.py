@@ -438,8 +438,8 @@ def test_default_profile_schedules_fifteen_cases_times_k(tmp_path):
     # both cores instead of on one (fill_last_round)
     r = snakemake(project, "-n", "--cores", "2")  # a dry run takes no cores from the profile
     # the study's cost stated before it starts: 45 runs of the reference run (dam_scour/
-    # cost.py) at its 61.5 s each, 0.77 core-hours
-    assert "estimated cost: 45 runs at dp = 8.33 mm to 2 s, about 0.77 core-hours" in \
+    # cost.py) at its 41 s each, 0.51 core-hours
+    assert "estimated cost: 45 runs at dp = 8.33 mm to 2 s, about 0.51 core-hours" in \
         r.stdout + r.stderr
     jobs = re.findall(r"rule simulate:\n((?:\s+.*\n)+)", r.stdout)
     two = [j for j in jobs if re.search(r"^\s*threads: 2$", j, re.M)]
@@ -843,11 +843,10 @@ def test_closure_effects_measure_each_variant_against_the_reference(finished):
     assert (effects.ci_low <= effects.effect).all() and (effects.effect <= effects.ci_high).all()
 
 
-# the tiny study run to 0.5 s instead of 0.3: by 0.3 s only one case of the 2 x 2 grid
-# scours and the others read exactly zero in both realizations, which leaves nothing open
-# for resolve to settle; by 0.5 s three cases scour and two realizations of one differ
-# by tens of millimetres
-RESOLVE_OVERLAY = "t_end: 0.5\nanalysis_window: [0.0, 0.5]\ndesign_margin: 1.0e-9\n"
+# the tiny study run to 0.4 s instead of 0.3, so that resolve has a case to settle: by
+# 0.4 s two cases of the 2 x 2 grid are resolved from the least and one, scouring a
+# tenth of a millimetre, is not (by 0.5 or 0.6 s all three are resolved at K = 2)
+RESOLVE_OVERLAY = "t_end: 0.4\nanalysis_window: [0.0, 0.4]\ndesign_margin: 1.0e-9\n"
 RESOLVE_CONFIG = ("--configfiles", "params/study.yaml", ".test/config/config.yaml",
                   ".test/config/resolve.yaml")
 

@@ -39,7 +39,7 @@ PHYSICS = {
     "sound_speed": Param("float", None, lo=0.0, optional=True),
     "reference_depth": Param("float", None, lo=0.0, optional=True),
     "coefh": Param("float", 1.0, lo=0.75, hi=2.0, lo_closed=True),
-    "cfl": _pos(0.2, hi=0.5),
+    "cfl": _pos(0.2, hi=0.7),
     # the corrector's density rate: with the step's mean velocity (trapezoid, as the
     # positions) or the half-step one (midpoint, DualSPHysics); engine/integrator.py
     "density_update": Param("choice", "trapezoid", choices=("trapezoid", "midpoint")),

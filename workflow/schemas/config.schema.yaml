@@ -328,7 +328,7 @@ properties:
             description: particle spacing of the knob runs (um)
           cfl:
             type: array
-            items: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+            items: {type: number, exclusiveMinimum: 0, maximum: 0.7}
             description: the CFL factors tried
           coefsound:
             type: array
@@ -345,7 +345,7 @@ properties:
               cfl:
                 type: number
                 exclusiveMinimum: 0
-                maximum: 0.5
+                maximum: 0.7
                 description: the base CFL factor
               coefsound:
                 type: number

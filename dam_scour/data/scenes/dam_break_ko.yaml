@@ -10,9 +10,9 @@ tank: {length: 4 * column.width, height: 3 * column.width}
 fluid:
   column: {phase: water, x: [0.0, column.width], z: [0.0, column.height]}
 resolution: {dp: column.width / 40}
-# CFL 0.4 (the default is 0.2): the front follows Koshizuka & Oka as closely as at 0.2
-# (tests/test_validation_water.py; docs/performance.md)
-physics: {cfl: 0.4, integrator: leapfrog}
+# CFL 0.6 (the default is 0.2), as the study case: the front follows Koshizuka & Oka as
+# closely as at 0.2 (tests/test_validation_water.py; docs/performance.md)
+physics: {cfl: 0.6, integrator: leapfrog}
 time:
   t_end: 3.2 / sqrt(2 * 9.81 / column.width)   # T = 3.2, just past the last data point
   output_interval: 0.1 / sqrt(2 * 9.81 / column.width)

@@ -29,10 +29,11 @@ fluid:
 # the apron end, short of the end-wall run-up (0.25 m from the wall at L = 0.75 m)
 bed: {smoothing_length: 0.02, scour_reach: 1.0}
 resolution: {dp: 0.01}
-# CFL 0.4 (the default is 0.2): the knob study (snakemake --cores 2 knobs) resolves no
-# change of this scene's scour from CFL 0.1 up, and the trapezoidal density update
-# keeps its water sound (docs/performance.md)
-physics: {cfl: 0.4, integrator: leapfrog}
+# CFL 0.6 (the default is 0.2; 0.7 is the largest accepted): neither the knob study
+# (snakemake --cores 2 knobs) nor the paired runs at the study's dp resolve a change of
+# this scene's scour from smaller CFLs, and the water's validation stays in its bands
+# (docs/performance.md)
+physics: {cfl: 0.6, integrator: leapfrog}
 time: {t_end: 2.0, output_interval: 0.05}
 probe: {x: 0.5 * dam.x, z: floor.level}
 constraints:

@@ -24,7 +24,9 @@ fluid:
 # a measured depth need not be a whole number of particles: it is rounded to the lattice
 # (up to 1.5 dp at dp 5 mm), and the check compares at the model's own depth
 resolution: {dp: 0.005, max_rounding: 0.25}
-# CFL 0.4 and the leapfrog, as the study case (docs/performance.md)
+# the leapfrog, as the study case; CFL 0.4, at which the flume's records were made
+# (docs/validation/flume*.csv): the time step resolves no change of the study's scour
+# from 0.1 to 0.7 (docs/performance.md)
 physics: {cfl: 0.4, integrator: leapfrog, body_force_x: 9.81 * flow.slope}
 time: {t_end: 24.0, output_interval: 0.5}
 constraints:

@@ -1,9 +1,15 @@
-"""The smoothing length as a speed-accuracy knob: h = coefh sqrt(2) dp.
-
-A smaller h has fewer neighbours a particle (the support radius 2h holds about
-pi (2h / dp)^2 of them: 25 at coefh 1, 18 at 0.85), so fewer pairs to sum, at the cost
-of a noisier kernel estimate. For each coefh this measures what the validation and the
+"""A speed-accuracy knob of the time loop, measured on what the validation and the
 study resolve:
+
+- `coefh`, the smoothing length h = coefh sqrt(2) dp: a smaller h has fewer neighbours a
+  particle (the support radius 2h holds about pi (2h / dp)^2 of them: 25 at coefh 1, 18
+  at 0.85), so fewer pairs to sum, at the cost of a noisier kernel estimate and of
+  1/coefh as many acoustic steps;
+- `cfl`, the time step's fraction of its stable limit: fewer steps, at the cost of the
+  time integration's error. The study's integrator is the leapfrog, so for this knob
+  every scene below runs the leapfrog.
+
+For each value of the knob:
 
 - `validation`: the Koshizuka & Oka front (`dam_break_ko`, dp = width / 30, leapfrog):
   the worst deviation for T <= 3.1 (the test's bound 0.20) and the water's largest and
@@ -12,12 +18,13 @@ study resolve:
   buoyant overburden of the published PVC (bound 10 %) and the surface's movement
   (bound 0.25 dp);
 - `study`: S of the ledger's two cases (L = 0.5 m, H = 25 mm and 0) at dp 8.33 mm,
-  K realizations with the same seeds under every coefh, two single-threaded runs at a
-  time, and the paired difference from coefh 1 with its 95 % t interval;
-- `speed`: `python -m dam_scour bench --scene study_case --dp 0.008333`, each coefh
+  K realizations with the same seeds under every value, two single-threaded runs at a
+  time, and the paired difference from the most conservative value (the largest h,
+  the smallest CFL) with its 95 % t interval;
+- `speed`: `python -m dam_scour bench --scene study_case --dp 0.008333`, each value
   in turn, alternated `--rounds` times (the median of each bench's repeats).
 
-    python benchmarks/smoothing_length.py validation|study|speed [--coefh 0.85 0.92 1.0]
+    python benchmarks/speed_knob.py validation|study|speed [--knob coefh|cfl] [--values ...]
 
 docs/performance.md has the figures and the verdict.
 """
@@ -43,13 +50,23 @@ def _one_thread():
     numba.set_num_threads(1)
 
 
-def front(coefh):
+KNOBS = {"coefh": {"default": [0.85, 0.92, 1.0], "reference": max, "extra": []},
+         "cfl": {"default": [0.4, 0.5, 0.6, 0.7, 0.8], "reference": min,
+                 "extra": ["physics.integrator=leapfrog"]}}
+
+
+def settings(knob, value):
+    """The overrides of one knob setting."""
+    return [f"physics.{knob}={value}"] + KNOBS[knob]["extra"]
+
+
+def front(knob, value):
     from dam_scour import reference_data
     from dam_scour.run import start
 
     run = start("dam_break_ko", ["resolution.dp=column.width / 30",
-                                 "physics.integrator=leapfrog",
-                                 f"physics.coefh={coefh}"]).advance()
+                                 "physics.integrator=leapfrog"]
+                + settings(knob, value)).advance()
     sim, rec = run.sim, run.recorder
     width = sim.scene.get("column.width")
     ko = pd.read_csv(reference_data("koshizuka_oka_1996_front.csv"), comment="#")
@@ -63,14 +80,14 @@ def front(coefh):
             "wall_s": sim.wall_time_s}
 
 
-def hammer(coefh, v=0.8, c0=20.0):
+def hammer(knob, value, v=0.8, c0=20.0):
     from dam_scour.engine.simulation import Simulation
     from dam_scour.phases import WATER
     from dam_scour.scene import load_scene
 
     sim = Simulation(load_scene("still_water", [
-        "physics.gravity=0", f"physics.sound_speed={c0}", "fluid.water.x=[0.2,0.8]",
-        f"physics.coefh={coefh}"], dp=0.01))
+        "physics.gravity=0", f"physics.sound_speed={c0}", "fluid.water.x=[0.2,0.8]"]
+        + settings(knob, value), dp=0.01))
     sim.p.vz[sim.p.is_fluid] = -v
     t_end = 0.15 / c0
     sim.run(t_end, t_end, progress=False)
@@ -86,12 +103,12 @@ def hammer(coefh, v=0.8, c0=20.0):
     return {"hammer_ratio": measured / (0.5 * (lo + hi) - 1.0)}
 
 
-def settled_bed(coefh):
+def settled_bed(knob, value):
     from dam_scour.phases import SEDIMENT
     from dam_scour.run import start
 
-    run = start("settled_bed", ["water_layer.depth=0.25", "sediment.unyielded=rigid",
-                                f"physics.coefh={coefh}"])
+    run = start("settled_bed", ["water_layer.depth=0.25", "sediment.unyielded=rigid"]
+                + settings(knob, value))
     p = run.sim.p
     dp = run.sim.model.dp
 
@@ -113,43 +130,45 @@ def settled_bed(coefh):
             "surface_move_dp": float(np.max(np.abs(top(p) - top0)) / dp)}
 
 
-def validation(coefh):
+def validation(job):
+    knob, value = job
     _one_thread()
-    return {"coefh": coefh, **front(coefh), **hammer(coefh), **settled_bed(coefh)}
+    return {knob: value, **front(knob, value), **hammer(knob, value),
+            **settled_bed(knob, value)}
 
 
 def study_run(job):
-    coefh, case, seed = job
+    knob, value, case, seed = job
     _one_thread()
     from dam_scour.run import start
 
-    run = start("study_case", CASES[case] + [f"physics.coefh={coefh}",
-                                             f"realization.seed={seed}"], dp=STUDY_DP)
+    run = start("study_case", CASES[case] + settings(knob, value)
+                + [f"realization.seed={seed}"], dp=STUDY_DP)
     run.advance()
-    return {"coefh": coefh, "case": case, "seed": seed,
+    return {knob: value, "case": case, "seed": seed,
             "S": float(np.max(run.recorder.series["max_scour_depth_history"])),
             "wall_s": run.sim.wall_time_s, "steps": run.sim.steps}
 
 
-def paired(runs, reference=1.0, confidence=0.95):
+def paired(runs, knob, reference, confidence=0.95):
     rows = []
-    ref = runs[np.isclose(runs.coefh, reference)].set_index(["case", "seed"]).S
-    for (coefh, case), g in runs.groupby(["coefh", "case"]):
+    ref = runs[np.isclose(runs[knob], reference)].set_index(["case", "seed"]).S
+    for (value, case), g in runs.groupby([knob, "case"]):
         d = (g.set_index(["case", "seed"]).S - ref).dropna().to_numpy()
         half = (stats.t.ppf(0.5 + confidence / 2, d.size - 1) * d.std(ddof=1)
                 / math.sqrt(d.size)) if d.size > 1 else math.nan
-        rows.append({"coefh": coefh, "case": case, "K": len(g), "S_mean_mm": 1e3 * g.S.mean(),
+        rows.append({knob: value, "case": case, "K": len(g), "S_mean_mm": 1e3 * g.S.mean(),
                      "S_sd_mm": 1e3 * g.S.std(ddof=1),
                      "paired_difference_mm": 1e3 * d.mean(), "ci_half_mm": 1e3 * half,
                      "wall_s_median": g.wall_s.median()})
     return pd.DataFrame(rows)
 
 
-def bench(coefh, steps, repeats):
+def bench(knob, value, steps, repeats):
     out = subprocess.run(
         [sys.executable, "-m", "dam_scour", "bench", "--scene", "study_case", "--dp",
          str(STUDY_DP), "--steps", str(steps), "--threads", "1", "--repeats", str(repeats),
-         "--set", f"physics.coefh={coefh}", "--json"],
+         *[arg for kv in settings(knob, value) for arg in ("--set", kv)], "--json"],
         check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
@@ -157,31 +176,35 @@ def bench(coefh, steps, repeats):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("part", choices=("validation", "study", "speed"))
-    ap.add_argument("--coefh", type=float, nargs="+", default=[0.85, 0.92, 1.0])
+    ap.add_argument("--knob", choices=sorted(KNOBS), default="coefh")
+    ap.add_argument("--values", type=float, nargs="+",
+                    help="the knob's settings (default: coefh 0.85 0.92 1; cfl 0.4 to 0.8)")
     ap.add_argument("--realizations", type=int, default=3)
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--steps", type=int, default=400)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--csv", help="write the rows here")
     args = ap.parse_args()
+    knob = args.knob
+    values = args.values or KNOBS[knob]["default"]
     pd.set_option("display.width", 200)
     if args.part == "validation":
         with ProcessPoolExecutor(2) as pool:
-            table = pd.DataFrame(pool.map(validation, args.coefh))
+            table = pd.DataFrame(pool.map(validation, [(knob, v) for v in values]))
     elif args.part == "study":
-        jobs = [(c, case, k) for k in range(args.realizations) for case in CASES
-                for c in args.coefh]
+        jobs = [(knob, v, case, k) for k in range(args.realizations) for case in CASES
+                for v in values]
         with ProcessPoolExecutor(2) as pool:
             runs = pd.DataFrame(pool.map(study_run, jobs))
         if args.csv:
             runs.to_csv(args.csv.replace(".csv", "_runs.csv"), index=False)
-        table = paired(runs, reference=max(args.coefh))
+        table = paired(runs, knob, reference=KNOBS[knob]["reference"](values))
     else:
         rows = []
         for r in range(args.rounds):
-            order = args.coefh if r % 2 == 0 else args.coefh[::-1]
-            rows += [{"coefh": c, "round": r, **bench(c, args.steps, args.repeats)}
-                     for c in order]
+            order = values if r % 2 == 0 else values[::-1]
+            rows += [{knob: v, "round": r, **bench(knob, v, args.steps, args.repeats)}
+                     for v in order]
         table = pd.DataFrame(rows)
     if args.csv:
         table.to_csv(args.csv, index=False)
