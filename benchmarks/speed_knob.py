@@ -51,7 +51,7 @@ def _one_thread():
 
 
 KNOBS = {"coefh": {"default": [0.85, 0.92, 1.0], "reference": max, "extra": []},
-         "cfl": {"default": [0.4, 0.5, 0.6, 0.7, 0.8], "reference": min,
+         "cfl": {"default": [0.4, 0.5, 0.6, 0.7], "reference": min,
                  "extra": ["physics.integrator=leapfrog"]}}
 
 
@@ -64,8 +64,7 @@ def front(knob, value):
     from dam_scour import reference_data
     from dam_scour.run import start
 
-    run = start("dam_break_ko", ["resolution.dp=column.width / 30",
-                                 "physics.integrator=leapfrog"]
+    run = start("dam_break_ko", ["resolution.dp=column.width / 30"]  # the leapfrog's scene
                 + settings(knob, value)).advance()
     sim, rec = run.sim, run.recorder
     width = sim.scene.get("column.width")
@@ -178,7 +177,8 @@ def main():
     ap.add_argument("part", choices=("validation", "study", "speed"))
     ap.add_argument("--knob", choices=sorted(KNOBS), default="coefh")
     ap.add_argument("--values", type=float, nargs="+",
-                    help="the knob's settings (default: coefh 0.85 0.92 1; cfl 0.4 to 0.8)")
+                    help="the knob's settings within their accepted ranges (default: coefh "
+                         "0.85 0.92 1; cfl 0.4 to 0.7)")
     ap.add_argument("--realizations", type=int, default=3)
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--steps", type=int, default=400)

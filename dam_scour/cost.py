@@ -9,9 +9,9 @@ import math
 from dataclasses import dataclass
 
 # the default study's run, study_case at dp = 25/3 mm to t_end = 2 s at CFL 0.6: 8 910
-# particles and 11 510 steps (median of 12 runs of the ledger's two cases), the unit a
-# run's cost is stated in
-REFERENCE_PARTICLE_STEPS = 8.91e3 * 1.151e4
+# particles and 11 520 steps (median of a default study's 45 runs), the unit a run's
+# cost is stated in
+REFERENCE_PARTICLE_STEPS = 8.91e3 * 1.152e4
 REFERENCE_T_END = 2.0  # s
 # a run costlier than this many study-case runs, or one whose second of simulated time
 # costs this many times a study-case run's second, is refused unless allowed: the paper
@@ -19,8 +19,8 @@ REFERENCE_T_END = 2.0  # s
 LONG_RUN_FACTOR = 20.0
 # a run takes more steps than t_end over the stable step at its start: the flow speeds
 # up and its viscous signal shortens the step. Measured on the study case at dp 25/3 mm:
-# 11 510 steps against 10 470 from the start's step (1.07 at dp 25 mm over 0.3 s)
-STEP_GROWTH = 11.51e3 / 10.47e3
+# 11 520 steps against 10 480 from the start's step (1.07 at dp 25 mm over 0.3 s)
+STEP_GROWTH = 11.52e3 / 10.48e3
 # the particle spacing of that run (m): a run's particle-steps go as dp^-3 (dp^-2
 # particles, dp^-1 steps at the acoustic limit)
 REFERENCE_DP = 0.025 / 3

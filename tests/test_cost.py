@@ -38,7 +38,7 @@ def test_the_estimate_is_within_half_again_of_the_steps_taken(scene, overrides, 
 def test_the_study_case_costs_one_study_case_run():
     """The unit is consistent: the estimate of the study case itself at its dp (25/3 mm,
     2 s, L = 0.5 m, H = 25 mm) is one study-case run within 10 % (the 45 runs of a
-    default study take 17 180-17 370 steps, 0.5 % either side of the median the unit
+    default study take 11 430-11 580 steps, 0.8 % either side of the median the unit
     is made of, and the case's particle count varies by a few percent with L and H)."""
     run = start("study_case", ["apron.length=0.5", "barrier.height=0.025"],
                 dp=0.025 / 3, t_end=2.0)
