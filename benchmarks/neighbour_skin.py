@@ -50,10 +50,12 @@ def main():
         kept = neighbours._Table(p.n, 48)
         step = neighbours._Table(p.n, 48)
         every_row = np.ones(p.n, np.bool_)
+        every_index = np.arange(p.n)
         search, select = [], []
         for _ in range(args.repeats):
             t0 = time.perf_counter()
-            kept.fill(neighbours._fill, x, z, fluid, cell_start, grid, kept_radius ** 2)
+            kept.fill(neighbours._fill, every_index, x, z, fluid, cell_start, grid,
+                      kept_radius ** 2)
             t1 = time.perf_counter()
             step.fill(neighbours._select, x, z, 0.0, 0.0, radius ** 2, every_row,
                       kept.table, kept.count)

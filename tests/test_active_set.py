@@ -11,7 +11,11 @@ are also computed in full, from the same state, and
   can reach (a release between two cell searches, a kept row read too narrowly) fails
   here, since any moving neighbour gives a non-zero continuity term;
 - the delta-SPH diffusion among particles at rest is the one term an empty row drops
-  (docs/performance.md measures its effect); it is reported, not asserted.
+  (docs/performance.md measures its effect); it is reported, not asserted;
+- the kept rows the build searches, and those searched later when a release wakes them,
+  are bitwise the rows a search of every particle gives, and a row not searched has no
+  moving particle in the full search's row. The full sums above are taken over that
+  full search's rows, so a row left out wrongly fails there too.
 A held particle's velocity gradient is not compared: it sets only its own viscosity,
 which is read after a release, and a release recomputes the sums (Simulation.wake).
 """
@@ -20,7 +24,7 @@ import numpy as np
 import pytest
 
 from dam_scour.engine.forces import interact
-from dam_scour.engine.neighbours import _select, _Table
+from dam_scour.engine.neighbours import _fill, _select, _Table
 from dam_scour.run import start
 
 OUTPUTS = ("drho", "diffusion", "ax", "az", "gxx", "gxz", "gzx", "gzz", "visc_signal",
@@ -38,20 +42,44 @@ class FullSumsAudit:
         self.asleep = []  # fraction of empty rows at each evaluation
         self.diffusion_dropped = 0.0  # max |diffusion / rho| of an empty held row, 1/s
         self.full = _Table(sim.p.n, 32)
+        self.full_kept = _Table(sim.p.n, 32)  # every particle's kept row, searched
+        self.unsearched = []  # fraction of kept rows the build did not search
         self.out = {k: np.zeros(sim.p.n) for k in OUTPUTS}
         self._interact = sim._interact
         sim._interact = self.checked
         self._select = sim.neighbours.select
         sim.neighbours.select = self.select
+        self._build = sim.neighbours.build
+        sim.neighbours.build = self.build
 
+    def build(self, x, z, is_fluid, cell_start, grid, radius, moving=None):
+        """The build, and beside it a search of every particle's kept row."""
+        self.moving = moving
+        self.full_kept.fill(_fill, np.arange(len(x)), x, z, is_fluid, cell_start, grid,
+                            (radius + self.sim.neighbours.skin) ** 2)
+        self._build(x, z, is_fluid, cell_start, grid, radius, moving)
+        self.unsearched.append(1.0 - self.sim.neighbours.searched.mean())
+
+    def check_kept_rows(self):
+        nl = self.sim.neighbours
+        kept, full = nl._kept, self.full_kept
+        searched = np.flatnonzero(nl.searched)
+        assert np.array_equal(kept.count[searched], full.count[searched])
+        width = min(kept.table.shape[1], full.table.shape[1])
+        for a in searched:  # the same neighbours in the same order
+            c = kept.count[a]
+            assert c <= width and np.array_equal(kept.table[a, :c], full.table[a, :c]), a
+        for a in np.flatnonzero(~nl.searched):
+            assert not self.moving[full.table[a, :full.count[a]]].any(), a
     def select(self, x, z, radius):
         """The step's list, and beside it every particle's row, from the same kept rows,
         positions and radius (a Symplectic step's second evaluation uses the list
         selected at the start of the step)."""
         nl = self.sim.neighbours
         self._select(x, z, radius)
+        self.check_kept_rows()
         self.full.fill(_select, x, z, nl.period, nl.inv_period, radius ** 2,
-                       np.ones(len(x), np.bool_), nl._kept.table, nl._kept.count)
+                       np.ones(len(x), np.bool_), self.full_kept.table, self.full_kept.count)
 
     def checked(self, rows):
         sim = self.sim
@@ -105,6 +133,7 @@ def test_rows_left_empty_are_out_of_reach(scene, sets, dp, t_end):
     # a companion check that can fail: the scene leaves rows empty, so the rule is used
     # (a third of the study case's particles are held bed or walls out of reach)
     assert np.mean(audit.asleep) > 0.2
+    assert np.mean(audit.unsearched) > 0.1  # and rows that are not searched
 
 
 def test_a_face_that_fails_wakes_its_interior():

@@ -22,8 +22,12 @@ sediment particle) and has no moving particle (water, released sediment) in its 
 when the list is built cannot meet one within the step's radius before the next build,
 so its step row is left empty: it skips the selection and the pair sums, and its
 continuity term, no-slip ghost velocity and velocity gradient, all zero among particles
-at rest, stay zero. Its neighbours still see it. When a held particle is released
-between builds it and its kept row are woken (`wake`); the kept rows stay complete.
+at rest, stay zero. Its neighbours still see it. A particle with no moving particle in
+the cells its search would visit is not searched at all: its kept row, which could hold
+no moving particle, is filled only when it is needed. When a held particle is released
+between builds it and its kept row are woken (`wake`): the rows it and its kept
+neighbours lack are then searched through the build's cells at the build's positions,
+which gives each the row a search of every particle would have given it.
 
 Boundary-boundary pairs do nothing in the force loop and are left out. Neighbours are
 stored in cell order (the particles are sorted by cell, so they lie close in memory), one
@@ -43,16 +47,18 @@ def search_radius(h, cfl, mach):
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _fill(x, z, is_fluid, cell_start, grid, radius2, table, count):
-    """Neighbours of every particle into table[a, :count[a]]; returns max(count).
+def _fill(rows, x, z, is_fluid, cell_start, grid, radius2, table, count):
+    """Neighbours of the particles `rows` (indices) into table[a, :count[a]]; returns the
+    largest of their counts. Other rows are left as they are.
 
     Branch-free: every candidate is written to the next free slot, and the slot is kept
     only if the candidate is a neighbour (a store instead of a branch that goes either
-    way at random). A row is complete only if max(count) < width.
+    way at random). A row is complete only if its count < width.
     """
-    n = x.shape[0]
     last = table.shape[1] - 1
-    for a in prange(n):
+    most = 0
+    for i in prange(rows.shape[0]):
+        a = rows[i]
         xa = x[a]
         za = z[a]
         fluid_a = is_fluid[a]
@@ -74,7 +80,44 @@ def _fill(x, z, is_fluid, cell_start, grid, radius2, table, count):
                         table[a, min(k, last)] = b
                         k += (dx * dx + dz * dz < radius2) & is_fluid[b]
         count[a] = k
-    return count.max() if n > 0 else 0
+        most = max(most, k)
+    return most
+
+
+@njit(parallel=True, cache=True)
+def _near_moving(x, z, moving, cell_start, grid, near, moving_before):
+    """near[a]: a moving particle lies in one of the cells a's search visits (the
+    particles sorted into `grid`); where not, a's kept row would hold no moving one.
+    A count of the moving particles before each index makes a cell run's test two reads."""
+    moving_before[0] = 0
+    for j in range(x.shape[0]):
+        moving_before[j + 1] = moving_before[j] + moving[j]
+    for c in prange(grid.ncx * grid.ncz):  # the particles of a cell share its search
+        if cell_start[c] == cell_start[c + 1]:
+            continue
+        cx, cz0 = c % grid.ncx, c // grid.ncx
+        found = 0
+        for cz in range(max(cz0 - grid.reach, 0), min(cz0 + grid.reach, grid.ncz - 1) + 1):
+            for s in range(row_segments(grid)):
+                j0, j1 = cell_run(cell_start, grid, cx, cz, s)
+                found += moving_before[j1] - moving_before[j0]
+        for a in range(cell_start[c], cell_start[c + 1]):
+            near[a] = found > 0
+
+
+@njit(cache=True)
+def _members(rows, kept, kept_count):
+    """The particles in the kept rows of `rows` (with repeats)."""
+    total = 0
+    for b in rows:
+        total += kept_count[b]
+    out = np.empty(total, np.int64)
+    k = 0
+    for b in rows:
+        for j in range(kept_count[b]):
+            out[k] = kept[b, j]
+            k += 1
+    return out
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
@@ -155,6 +198,16 @@ class _Table:
             self.table = np.empty((self.table.shape[0], most + 8), np.int32)
             fill(*args, self.table, self.count)
 
+    def fill_rows(self, rows, *args):
+        """_fill for the particles `rows` alone, keeping every other row; the table is
+        widened (its rows copied) if one of them did not fit."""
+        most = _fill(rows, *args, self.table, self.count)
+        if most >= self.table.shape[1]:
+            wider = np.empty((self.table.shape[0], most + 8), np.int32)
+            wider[:, :self.table.shape[1]] = self.table
+            self.table = wider
+            _fill(rows, *args, self.table, self.count)
+
 
 class NeighbourList:
     """table[a, :count[a]]: the neighbours of particle a (indices in the current order)
@@ -167,6 +220,9 @@ class NeighbourList:
         # the active set needs the kept rows (to wake a row): only with a skin
         self.uses_active_set = active_set and skin > 0.0
         self.active = np.ones(n, np.bool_)  # rows selected (all without the active set)
+        self.searched = np.ones(n, np.bool_)  # kept rows filled (all without the active set)
+        self._every_row = np.arange(n)
+        self._search = None  # the last build's (is_fluid, cell_start, grid, radius^2)
         self.radius = 0.0  # the step's radius of the last selection
         self.kept_radius = 0.0
         self.period = 0.0  # x-period and its inverse of the last search's grid (0: none)
@@ -197,10 +253,16 @@ class NeighbourList:
         active set, only for the particles that move (`moving`) or have a moving particle
         in their kept row."""
         self.kept_radius = radius + self.skin
-        self._kept.fill(_fill, x, z, is_fluid, cell_start, grid, self.kept_radius ** 2)
+        self._search = (is_fluid, cell_start, grid, self.kept_radius ** 2)
         if self.uses_active_set and moving is not None:
+            _near_moving(x, z, moving, cell_start, grid, self.searched,
+                         np.empty(len(x) + 1, np.int64))
+            self._kept.count[:] = 0  # the rows not searched hold no one
+            self._kept.fill(_fill, np.flatnonzero(self.searched), x, z, *self._search)
             _reached(moving, self._kept.table, self._kept.count, self.active)
         else:
+            self.searched[:] = True
+            self._kept.fill(_fill, self._every_row, x, z, *self._search)
             self.active[:] = True
         self.period, self.inv_period = grid.period, grid.inv_period
         self.x_built[:] = x
@@ -220,6 +282,16 @@ class NeighbourList:
         kept rows become active, and the step's list is selected again at the last
         radius where a row was woken."""
         before = int(np.count_nonzero(self.active))
+        self._search_missing(woken)
+        self._search_missing(_members(woken, self._kept.table, self._kept.count))
         _wake(woken, self._kept.table, self._kept.count, self.active)
         if np.count_nonzero(self.active) > before:
             self.select(x, z, self.radius)
+
+    def _search_missing(self, rows):
+        """Fill the kept rows of `rows` that the build did not search, from the build's
+        cells and positions (the rows a search of every particle gives)."""
+        missing = np.unique(rows[~self.searched[rows]])
+        if missing.size:
+            self._kept.fill_rows(missing, self.x_built, self.z_built, *self._search)
+            self.searched[missing] = True
