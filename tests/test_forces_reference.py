@@ -20,8 +20,10 @@ from dam_scour.engine.neighbours import NeighbourList
 RHO0 = np.array([1000.0, 1864.0])
 
 
-def cloud(seed, n_side=14, dp=0.01, periodic=False):
-    """A jittered lattice: water above, sediment below, a wall row at the bottom."""
+def cloud(seed, n_side=14, dp=0.01, periodic=False, wall_function=False):
+    """A jittered lattice: water above, sediment below, a wall row at the bottom; with
+    the wall function, most grains and water particles show a bed tangent (the rest are
+    suspended grains and water inside the bed)."""
     rng = np.random.default_rng(seed)
     i, j = np.meshgrid(np.arange(n_side), np.arange(n_side), indexing="ij")
     x = (i.ravel() + 0.5) * dp + rng.uniform(-0.2, 0.2, i.size) * dp
@@ -44,11 +46,16 @@ def cloud(seed, n_side=14, dp=0.01, periodic=False):
     water = is_fluid & (phase == 0)
     for name in ("tau_xx", "tau_xz", "tau_zz"):
         c[name] = np.where(water, rng.normal(0, 5.0, n), 0.0)
+    bed = is_fluid & (rng.uniform(size=n) < (0.8 if wall_function else 0.0))
+    angle = rng.uniform(-1.0, 1.0, n)
+    c["bed_tx"] = np.where(bed, np.cos(angle), 0.0)
+    c["bed_tz"] = np.where(bed, np.sin(angle), 0.0)
     period = n_side * dp if periodic else 0.0
     return c, period
 
 
-def params(dp=0.01, laminar=True, harmonic=True, hydrostatic=True, viscous_eta2=0.0):
+def params(dp=0.01, laminar=True, harmonic=True, hydrostatic=True, viscous_eta2=0.0,
+           wall_function=False):
     h = np.sqrt(2.0) * dp
     c0 = 20.0
     return ForceParams(
@@ -56,7 +63,7 @@ def params(dp=0.01, laminar=True, harmonic=True, hydrostatic=True, viscous_eta2=
         viscous_eta2=viscous_eta2 * h * h, c0=c0, gravity_z=-9.81, body_x=0.3,
         delta_coef=2 * 0.1 * h * c0, hydrostatic_correction=hydrostatic, gamma=7.0,
         laminar=laminar, alpha_visc=0.01, wall_viscosity=0.7, harmonic_mean=harmonic,
-        sediment_phase=1, track_fraction=True)
+        sediment_phase=1, track_fraction=True, wall_function=wall_function)
 
 
 def reference(c, prm, period):
@@ -84,8 +91,25 @@ def reference(c, prm, period):
     seen_w = np.where(fluid, c["vz"], c["ghost_vz"])
     du, dw = c["vx"][:, None] - seen_u[None, :], c["vz"][:, None] - seen_w[None, :]
     mu_ab = h * (du * dx + dw * dz) / (r2 + prm.eta2)
-    fx = -np.sum(m_b * (c["press"][:, None] + c["press"][None, :]) / (rho_a * rho_b) * f * dx, 1)
-    fz = -np.sum(m_b * (c["press"][:, None] + c["press"][None, :]) / (rho_a * rho_b) * f * dz, 1)
+    px = m_b * (c["press"][:, None] + c["press"][None, :]) / (rho_a * rho_b) * f * dx
+    pz = m_b * (c["press"][:, None] + c["press"][None, :]) / (rho_a * rho_b) * f * dz
+    # a pair of a bed grain and water above the bed (both show a tangent, pointing the
+    # same way) keeps the pressure normal to the grain's tangent only
+    water = fluid & (ph == 0)
+    tx = np.where(water[:, None], c["bed_tx"][None, :], c["bed_tx"][:, None])
+    tz = np.where(water[:, None], c["bed_tz"][None, :], c["bed_tz"][:, None])
+    cross = (water[:, None] & (fluid & (ph == 1))[None, :]) | \
+        ((fluid & (ph == 1))[:, None] & water[None, :])
+    facing = (c["bed_tx"][:, None] * c["bed_tx"][None, :]
+              + c["bed_tz"][:, None] * c["bed_tz"][None, :]) > 0
+    # in full where the water lies 30 deg or more over the grain's bed, not beside it
+    grain_first = ~water[:, None]
+    over = np.where(grain_first, -1.0, 1.0) * (dz * tx - dx * tz)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        share = np.clip(np.where(r2 > 0, 2.0 * over / np.sqrt(r2), 0.0), 0.0, 1.0)
+    along = np.where(cross & facing & prm.wall_function, share * (px * tx + pz * tz), 0.0)
+    fx = -np.sum(px - along * tx, 1)
+    fz = -np.sum(pz - along * tz, 1)
     mu_a = c["mu"][:, None]
     mu_b = np.where((fluid & ~c["frozen"])[None, :], c["mu"][None, :], mu_a)
     mu2 = 4 * mu_a * mu_b / (mu_a + mu_b) if prm.harmonic_mean else mu_a + mu_b
@@ -145,7 +169,7 @@ def solver_loop(c, prm, period, skin=0.05):
     shown = np.full((n, SHOWN_FIELDS), np.nan)  # every field the loop reads must be written
     gather_fields(s["x"], s["z"], s["rho"], s["press"], s["mass"], s["vx"], s["vz"],
                   s["ghost_vx"], s["ghost_vz"], s["mu"], s["tau_xx"], s["tau_xz"], s["tau_zz"],
-                  s["phase"], s["is_fluid"], s["frozen"], shown)
+                  s["bed_tx"], s["bed_tz"], s["phase"], s["is_fluid"], s["frozen"], shown)
     names = ("drho", "diffusion", "ax", "az", "gxx", "gxz", "gzx", "gzz", "visc_signal",
              "ghost_vx_out", "ghost_vz_out", "cv")
     out = {k: np.full(n, np.nan) for k in names}
@@ -161,10 +185,12 @@ def solver_loop(c, prm, period, skin=0.05):
     (True, {}),
     (False, {"harmonic": False, "viscous_eta2": 0.01}),
     (False, {"laminar": False, "hydrostatic": False}),
+    (True, {"wall_function": True}),
 ])
 @pytest.mark.parametrize("seed", [0, 1])
 def test_force_loop_matches_all_pairs_reference(periodic, kw, seed):
-    c, period = cloud(seed, periodic=periodic)
+    kw = dict(kw)
+    c, period = cloud(seed, periodic=periodic, wall_function=kw.get("wall_function", False))
     prm = params(**kw)
     ref = reference(c, prm, period)
     got = solver_loop(c, prm, period)
@@ -183,3 +209,20 @@ def test_bits_max_is_the_float_max():
                              [0.0, 5e-324, np.finfo(float).max, np.inf]])
     for k in range(1, len(values) + 1):
         assert max_nonnegative(values[:k]) == values[:k].max()
+
+
+def test_the_wall_function_pairs_conserve_momentum():
+    """Every pair force is antisymmetric, the wall function's projection included (both
+    sides of a water-bed pair drop the pressure along the same tangent): over a cloud
+    with no walls and no held grains the internal forces sum to zero. A projection
+    along each particle's own tangent would not (the tangents here differ by up to 2
+    rad); the sum is compared with the sum of the forces' magnitudes."""
+    c, period = cloud(4, wall_function=True)
+    c["is_fluid"][:] = True
+    c["frozen"][:] = False
+    prm = params(wall_function=True)
+    got = solver_loop(c, prm, period)
+    internal_x = c["mass"] * (got["ax"] - prm.body_x)
+    internal_z = c["mass"] * (got["az"] - prm.gravity_z)
+    assert abs(internal_x.sum()) < 1e-12 * np.abs(internal_x).sum()
+    assert abs(internal_z.sum()) < 1e-12 * np.abs(internal_z).sum()

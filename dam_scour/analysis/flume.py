@@ -147,6 +147,9 @@ class FlumeProbe:
                "bulk_flux": float(np.sum(volume[sediment] * p.vx[sediment]) / self.length)}
         for name in self.ESTIMATORS:
             row[f"tau_{name}"] = self._stress(self.drag_roots[name])
+        # the stress the scene's own closure reads (under the wall function, its stress)
+        col = sim.sediment.columns
+        row["tau_bed"] = float(col["tau_b"][np.isfinite(col["surface"])].mean())
         self.rows.append(row)
 
     def series(self) -> pd.DataFrame:
@@ -192,7 +195,9 @@ def score(row, series, rho_w, porosity, g=9.81) -> dict:
            "velocity": window.velocity.mean(), "reference_velocity": u_ref,
            "velocity_ratio": window.velocity.mean() / u_ref,
            "momentum_balance": balance}
-    for name in FlumeProbe.ESTIMATORS:
+    for name in FlumeProbe.ESTIMATORS + ("bed",):
+        if f"tau_{name}" not in window:  # a series recorded before the closure's column
+            continue
         tau = window[f"tau_{name}"].mean()
         out[f"tau_{name}"] = tau
         out[f"tau_{name}_ratio"] = tau / balance
@@ -329,14 +334,17 @@ def admission_table(scores, variants) -> pd.DataFrame:
     with no steady run is not admitted, and says so.
 
     `scores`: one row per (variant, run) with the columns of score(); `variants`:
-    name -> its --set list (the estimator is the quadratic drag where it sets it)."""
+    name -> its --set list (the estimator is the quadratic drag where it sets it, the
+    wall function's own stress where it sets that)."""
     b = bands()
     rows = []
     for name, settings in variants.items():
         part = scores[scores.variant == name]
         steady = part[part.steady.astype(bool)]
         stress = ("tau_quadratic_drag_ratio"
-                  if "sediment.bed_shear=quadratic_drag" in settings else "tau_log_law_ratio")
+                  if "sediment.bed_shear=quadratic_drag" in settings else
+                  "tau_bed_ratio" if "sediment.bed_condition=wall_function" in settings
+                  else "tau_log_law_ratio")
         row = {"variant": name, "settings": " ".join(settings), "runs": len(part),
                "steady_runs": len(steady)}
         inside = []

@@ -80,6 +80,9 @@ class ForceParams(NamedTuple):
     harmonic_mean: bool  # pair viscosity: harmonic (True) or arithmetic mean of mu_a, mu_b
     sediment_phase: int  # phase index whose sediment fraction c_v is gathered
     track_fraction: bool  # False in scenes without sediment (nothing is gathered)
+    # sediment.bed_condition = wall_function: water-bed pairs drop their pressure along
+    # the bed (the tangents the particles show)
+    wall_function: bool = False
 
 
 @intrinsic
@@ -126,20 +129,21 @@ def hydrostatic_density_difference(dz, rho0, gamma, g_abs, c0):
 
 # columns of the record a particle shows its neighbours in one evaluation (`shown`)
 (SHOWN_X, SHOWN_Z, SHOWN_VX, SHOWN_VZ, SHOWN_VOL, SHOWN_RHO, SHOWN_PRESS, SHOWN_KIND,
- SHOWN_MU, SHOWN_SXX, SHOWN_SXZ, SHOWN_SZZ) = range(12)
-SHOWN_FIELDS = 12
+ SHOWN_MU, SHOWN_SXX, SHOWN_SXZ, SHOWN_SZZ, SHOWN_TX, SHOWN_TZ) = range(14)
+SHOWN_FIELDS = 14
 
 
 @njit(parallel=True, cache=True)
 def gather_fields(x, z, rho, press, mass, vx, vz, ghost_vx, ghost_vz, mu, tau_xx, tau_xz,
-                  tau_zz, phase, is_fluid, frozen, shown):
+                  tau_zz, bed_tx, bed_tz, phase, is_fluid, frozen, shown):
     """What a particle shows its neighbours in one evaluation, one row of `shown` a
     particle (the pair loop reads a neighbour's fields from one place in memory, not
     from twelve arrays): position, V = m / rho, rho, p; its phase, or -1 for a boundary
     particle (kind); the viscosity a neighbour pairs with, or -1 where the neighbour
     must take its own (a wall, a held sediment particle); the velocity of the viscous
     term and the velocity gradient (the no-slip ghost velocity for a wall); tau / rho^2
-    of the SPS stress."""
+    of the SPS stress; under the wall function the bed's tangent at a bed grain and at
+    water above the bed (sediment/wall_function.py), (0, 0) elsewhere."""
     for b in prange(rho.shape[0]):
         inv = 1.0 / rho[b]
         fluid = is_fluid[b]
@@ -156,6 +160,8 @@ def gather_fields(x, z, rho, press, mass, vx, vz, ghost_vx, ghost_vz, mu, tau_xx
         row[SHOWN_SXX] = tau_xx[b] * inv * inv
         row[SHOWN_SXZ] = tau_xz[b] * inv * inv
         row[SHOWN_SZZ] = tau_zz[b] * inv * inv
+        row[SHOWN_TX] = bed_tx[b]
+        row[SHOWN_TZ] = bed_tz[b]
 
 
 @njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
@@ -180,6 +186,7 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, rows
     inv_period = grid.inv_period
     g_abs = abs(prm.gravity_z)
     hydrostatic = 1.0 if prm.hydrostatic_correction else 0.0
+    wall_function = prm.wall_function
     for i in prange(rows.shape[0]):
         a = rows[i]
         own = shown[a]
@@ -234,6 +241,8 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, rows
         txa = float(own[SHOWN_SXX])
         txza = float(own[SHOWN_SXZ])
         tza = float(own[SHOWN_SZZ])
+        bed_txa = float(own[SHOWN_TX])
+        bed_tza = float(own[SHOWN_TZ])
         rho0a = rho0_phase[ph]
         # artificial viscosity is a water option; sediment always uses its rheology
         laminar_a = prm.laminar or ph != 0
@@ -278,6 +287,23 @@ def interact(x, z, vx, vz, rho, press, mu, shown, rho0_phase, table, count, rows
             vr = volb * inv_rhoa * f  # m_b / (rho_a rho_b) * f
             fx -= vr * (pa + pb) * dx
             fz -= vr * (pa + pb) * dz
+            if wall_function:
+                # a pair of a bed grain and water above the bed (both show a tangent, so
+                # their dot product is positive) gives back the pressure along the
+                # grain's tangent, in full where the water lies over the grain (30 deg
+                # or more off the bed), not at all where it lies beside or under it,
+                # whose pressure alone keeps the two apart; both sides give back the same
+                tbx = nb[SHOWN_TX]
+                tbz = nb[SHOWN_TZ]
+                grain_a = ka > kb
+                btx = bed_txa if grain_a else tbx
+                btz = bed_tza if grain_a else tbz
+                wall_pair = (kb != ka) & (bed_txa * tbx + bed_tza * tbz > 0.0)
+                over = (dz * btx - dx * btz) * (-1.0 if grain_a else 1.0)  # (w - g).n
+                share = min(max(2.0 * over / (q * h + 1e-300), 0.0), 1.0)
+                along = share * vr * (pa + pb) * (dx * btx + dz * btz) if wall_pair else 0.0
+                fx += along * btx
+                fz += along * btz
             # velocity gradient du^i/dx^j = sum_b V_b (u_b - u_a)^i dW/dx^j
             vf = volb * f
             dudx -= vf * dvx * dx

@@ -16,7 +16,8 @@ def _take(source, order, target):
 PERSISTENT_FLOAT = ("x", "z", "vx", "vz", "rho", "press", "mass", "mu",
                     "tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz",
                     "vx_half", "vz_half",  # the leapfrog's u(n+1/2)
-                    "settling_owed")  # m a suspended grain has settled (sediment/settling.py)
+                    "settling_owed",  # m a suspended grain has settled (sediment/settling.py)
+                    "bed_tx", "bed_tz")  # a bed grain's tangent (sediment/wall_function.py)
 PERSISTENT_OTHER = ("phase", "is_fluid", "pid", "frozen")
 # per-evaluation results and the start-of-step copies of the Symplectic scheme
 WORK = ("ghost_vx_out", "ghost_vz_out", "cv", "p_eff", "gamma_dot", "drho", "ax", "az",
@@ -47,7 +48,7 @@ class Particles:
         self.mass = rho0 * model.dp * model.dp
         self.mu = model.mu[self.phase].astype(np.float64)
         for name in ("tau_xx", "tau_xz", "tau_zz", "nu_t", "ghost_vx", "ghost_vz",
-                     "vx_half", "vz_half", "settling_owed"):
+                     "vx_half", "vz_half", "settling_owed", "bed_tx", "bed_tz"):
             setattr(self, name, np.zeros(n))
         for name in WORK:
             setattr(self, name, np.zeros(n))

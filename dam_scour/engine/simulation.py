@@ -108,8 +108,8 @@ class Simulation:
         p, m = self.p, self.model
         t = wallclock.perf_counter()
         gather_fields(p.x, p.z, p.rho, p.press, p.mass, p.vx, p.vz, p.ghost_vx, p.ghost_vz,
-                      p.mu, p.tau_xx, p.tau_xz, p.tau_zz, p.phase, p.is_fluid, p.frozen,
-                      p.shown)
+                      p.mu, p.tau_xx, p.tau_xz, p.tau_zz, p.bed_tx, p.bed_tz, p.phase,
+                      p.is_fluid, p.frozen, p.shown)
         self._interact(self.all_rows)
         p.swap_ghost()
         t = self._lap("forces", t)

@@ -206,6 +206,9 @@ def build_model(values) -> Model:
     rheology = None
     if with_sediment:
         tan_phi = math.tan(math.radians(sed["friction_angle_deg"]))
+        if sed["bed_condition"] == "wall_function" and sed["bed_shear"] != "log_law":
+            raise InputError("sediment.bed_shear", "the wall function sets the bed's stress "
+                             "(sediment.bed_condition = wall_function): leave log_law")
         if sed["yield_criterion"] == "drucker_prager":
             yield_slope, yield_intercept = drucker_prager(sed["friction_angle_deg"],
                                                           sed["cohesion"])
@@ -234,6 +237,7 @@ def build_model(values) -> Model:
                                    and law["flow_law"] == BINGHAM_CROSS else 0.0),
             surface_smoothing=sed["surface_smoothing"], shear_height=sed["shear_height"],
             particle_scale_faces=sed["face_rules"] == "particle_scale",
+            wall_function=sed["bed_condition"] == "wall_function",
             **shear_cover(sed),
             roughness=sed["roughness_factor"] * sed["grain_diameter"],
             drag_root=(math.sqrt(drag_coefficient(sed, ph["von_karman"]))
@@ -251,7 +255,8 @@ def build_model(values) -> Model:
         laminar=ph["viscosity"] == "laminar", alpha_visc=ph["alpha"],
         wall_viscosity=ph["wall_viscosity"], sediment_phase=SEDIMENT,
         harmonic_mean=ph["viscosity_mean"] == "harmonic",
-        track_fraction=with_sediment)
+        track_fraction=with_sediment,
+        wall_function=with_sediment and sed["bed_condition"] == "wall_function")
     lo, hi = ph["density_limits"]
     if not (0.0 < lo < 1.0 < hi):
         raise InputError("physics.density_limits", "must bracket 1, e.g. [0.5, 2.0]")

@@ -141,6 +141,11 @@ SCHEMA = {
         # range, no velocity profile assumed (quadratic_drag, C_D = drag_coefficient;
         # None: the log law's C_D for that U, from roughness and shear_height)
         "bed_shear": Param("choice", "log_law", choices=("log_law", "quadratic_drag")),
+        # the water's tangential coupling to the bed: the pair forces of the two phases
+        # alone (mixture), or a rough-wall log law that sets both the water's resistance
+        # over the bed and the stress the bed feels, the pair forces then normal to the
+        # bed only (wall_function, sediment/wall_function.py; bed_shear is then unused)
+        "bed_condition": Param("choice", "mixture", choices=("mixture", "wall_function")),
         "drag_coefficient": Param("float", None, lo=0.0, hi=0.1, optional=True),
         "critical_shields": Param("float", None, lo=0.0, hi=1.0, optional=True),
         # hysteresis of the hold (rigid): a released particle is held again only below

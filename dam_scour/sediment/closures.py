@@ -3,7 +3,9 @@ and applies, at fixed points of a step, what the sediment model adds to the SPH 
 
 - `prime`: the bed starts at rest (held) where sediment.unyielded = rigid;
 - `evaluate`, after the pair sums: the column surfaces, p' and the bed shear stress
-  (skeleton.py), holds and releases (yielding.py), the viscosity (rheology.py);
+  (skeleton.py, or the wall function's, wall_function.py), holds and releases
+  (yielding.py), the viscosity (rheology.py), and under the wall function its stress
+  on the water and the bed;
 - `cap_bedload`, on a step's new velocity: the bed-load speed limit (yielding.py);
 - `settle`, at the end of a step's motion: suspended grains settle (settling.py).
 
@@ -24,6 +26,7 @@ from dam_scour.sediment.skeleton import (
     smoothed_surface,
     volume_tops,
 )
+from dam_scour.sediment.wall_function import COLUMN_SUMS, apply_wall_stress, wall_stress
 from dam_scour.sediment.yielding import RELEASES, TALLY_SIZE, apply_speed_cap, update_holds
 
 COLUMN_FIELDS = ("top", "surface", "slope", "repose", "tau_b", "u_sum", "u_weight",
@@ -40,6 +43,9 @@ class SedimentClosures:
         self.n_columns = int(round(tank_length / self.dp)) + 1
         self.column_floor = self._column_floors(p)
         self.columns = {name: np.zeros(self.n_columns) for name in COLUMN_FIELDS}
+        # the wall function's signed stress and layer sums (sediment.bed_condition)
+        self.wall_tau = np.zeros(self.n_columns)
+        self.wall_sums = np.zeros((COLUMN_SUMS, self.n_columns))
         self.smoothing_columns = max(1, int(round(rp.surface_smoothing / self.dp)))
         # hold/release events and the momentum and energy removed by holds (yielding.py)
         self.hold_tally = np.zeros(TALLY_SIZE)
@@ -102,6 +108,11 @@ class SedimentClosures:
                 t = wallclock.perf_counter()
         sediment_viscosity(p.gxx, p.gxz, p.gzx, p.gzz, p.cv, p.p_eff, p.phase,
                            p.is_fluid, SEDIMENT, rp, p.mu, p.gamma_dot)
+        if rp.wall_function:  # after any wake, whose pair sums replace accelerations
+            apply_wall_stress(p.x, p.z, p.mass, p.phase, p.is_fluid, p.cv, WATER, SEDIMENT,
+                              self.column_x0, self.dp, rp.bed_fraction, col["surface"],
+                              col["slope"], self.wall_sums, self.wall_tau, p.ax, p.az,
+                              p.bed_tx, p.bed_tz)
         lap("rheology", t)
 
     def _skeleton(self, p):
@@ -113,8 +124,14 @@ class SedimentClosures:
         smoothed_surface(col["top"], self.column_floor, dp, n, col["surface"], col["slope"])
         effective_pressure(p.x, p.z, p.phase, p.is_fluid, p.cv, SEDIMENT, x0, dp,
                            rp.bed_fraction, col["surface"], rp.rho_buoyant, rp.g_abs, p.p_eff)
+        if rp.wall_function:
+            wall_stress(p.x, p.z, p.vx, p.vz, p.mass, p.phase, p.is_fluid, p.cv, WATER,
+                        SEDIMENT, x0, dp, rp.bed_fraction, col["surface"], col["slope"], n,
+                        rp.roughness, rp.von_karman, rp.rho_water, self.wall_sums,
+                        self.wall_tau, col["tau_b"])
         if rp.rigid_unyielded:
             repose_surface(col["top"], dp, rp.tan_phi, col["repose"])
+        if rp.rigid_unyielded and not rp.wall_function:
             bed_shear_stress(p.x, p.z, p.vx, p.vz, p.mass, p.rho, p.phase, p.is_fluid,
                              WATER, x0, dp, col["surface"], col["slope"], n, rp.shear_height,
                              rp.roughness, rp.von_karman, rp.rho_water, rp.shear_cover_start,

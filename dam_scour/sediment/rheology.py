@@ -84,6 +84,8 @@ class RheologyParams(NamedTuple):
     contact_pressure: float = 0.0
     # sediment.face_rules = particle_scale (sediment/yielding.py)
     particle_scale_faces: bool = False
+    # sediment.bed_condition = wall_function (sediment/wall_function.py)
+    wall_function: bool = False
 
 
 # sediment.flow_law
