@@ -83,6 +83,9 @@ closures:
     # for released grains (docs/sediment_model.md sections 3a and 3b)
     particle_scale_faces: [sediment.face_rules=particle_scale]
     granular_flow: [sediment.flow_law=granular]
+    # the bed as a rough wall: one log law for the water's resistance over the bed and
+    # the stress the bed reads (docs/sediment_model.md section 4a)
+    wall_function_bed: [sediment.bed_condition=wall_function]
   # the ledger's measured column (snakemake --cores 2 closure_effects, docs/closures.md):
   # every variant above and each constant below moved alone to an end of its range, on
   # these cases ([apron length, barrier height] in mm), against the reference

@@ -12,7 +12,7 @@ as the integer bits of a non-negative float, which order the same way), so LLVM 
 over 4 neighbours at a time (AVX2); what a neighbour contributes (its position, V_b, rho_b,
 p_b, tau_b/rho_b^2, the velocity and viscosity it shows) is written once per evaluation
 into one row of a record a particle (`gather_fields`), so a pair reads one place in
-memory, not twelve arrays. The record may be float32 (physics.pair_fields): a pair
+memory, not fourteen arrays. The record may be float32 (physics.pair_fields): a pair
 then reads half the bytes, and its terms are still computed and summed in float64, with
 a's own position, density and pressure read from its own row, so that both sides of a
 pair see the same rounded values and its geometry is exact for them. The rounding,
@@ -138,7 +138,7 @@ def gather_fields(x, z, rho, press, mass, vx, vz, ghost_vx, ghost_vz, mu, tau_xx
                   tau_zz, bed_tx, bed_tz, phase, is_fluid, frozen, shown):
     """What a particle shows its neighbours in one evaluation, one row of `shown` a
     particle (the pair loop reads a neighbour's fields from one place in memory, not
-    from twelve arrays): position, V = m / rho, rho, p; its phase, or -1 for a boundary
+    from fourteen arrays): position, V = m / rho, rho, p; its phase, or -1 for a boundary
     particle (kind); the viscosity a neighbour pairs with, or -1 where the neighbour
     must take its own (a wall, a held sediment particle); the velocity of the viscous
     term and the velocity gradient (the no-slip ghost velocity for a wall); tau / rho^2
