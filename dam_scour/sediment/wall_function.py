@@ -43,6 +43,15 @@ def _tangent(slope):
 
 
 @njit(cache=True)
+def _on_column(xa, za, x_lo, dp, surface, slope):
+    """(column, height above its smoothed surface, the bed's tangent there) of a
+    position; the height is not finite where the column has no bed."""
+    c = column_of(xa, x_lo, dp, surface.shape[0])
+    tx, tz = _tangent(slope[c])
+    return c, za - surface[c], tx, tz
+
+
+@njit(cache=True)
 def wall_stress(x, z, vx, vz, mass, phase, is_fluid, cv, water_phase, sed_phase, x_lo, dp,
                 bed_fraction, surface, slope, n, k_s, kappa, rho_w, sums, tau_w, tau_b):
     """tau_w (signed, along the bed's tangent) and tau_b = cover |tau_w| of every column;
@@ -52,11 +61,9 @@ def wall_stress(x, z, vx, vz, mass, phase, is_fluid, cv, water_phase, sed_phase,
     for a in range(x.shape[0]):
         if not is_fluid[a]:
             continue
-        c = column_of(x[a], x_lo, dp, ncol)
-        eta = z[a] - surface[c]
+        c, eta, tx, tz = _on_column(x[a], z[a], x_lo, dp, surface, slope)
         if not math.isfinite(eta):
             continue
-        tx, tz = _tangent(slope[c])
         u_t = vx[a] * tx + vz[a] * tz
         if phase[a] == water_phase and eta < dp:
             sums[WATER_MASS, c] += mass[a]
@@ -102,17 +109,14 @@ def apply_wall_stress(x, z, mass, phase, is_fluid, cv, water_phase, sed_phase, x
     in proportion to mass, along the bed; every bed grain (c_v >= bed_fraction) and all
     water above the bed show the bed's tangent to the pair sums (a pair of the two drops
     its pressure along it), every other particle (0, 0)."""
-    ncol = surface.shape[0]
     for a in range(x.shape[0]):
         bed_tx[a] = 0.0
         bed_tz[a] = 0.0
         if not is_fluid[a]:
             continue
-        c = column_of(x[a], x_lo, dp, ncol)
-        eta = z[a] - surface[c]
+        c, eta, tx, tz = _on_column(x[a], z[a], x_lo, dp, surface, slope)
         if not math.isfinite(eta):
             continue
-        tx, tz = _tangent(slope[c])
         force = tau_w[c] * dp
         if phase[a] == water_phase:
             if eta > 0.0:
